@@ -1,0 +1,3 @@
+idem_module(io
+  SOURCES src/config.cpp src/atomic_output.cpp src/h5.cpp src/tool.cpp src/labels_file.cpp
+  DEPENDS idem::core idem::hdf5 yaml-cpp)

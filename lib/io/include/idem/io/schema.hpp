@@ -1,0 +1,17 @@
+// Schema names and versions of idem's files (../shared/DESIGN.md §3). A reader accepts files
+// whose major version matches; a minor version adds fields only.
+#pragma once
+
+namespace idem::schema {
+
+struct Id {
+  const char* name;
+  const char* version;
+  int major;
+};
+
+inline constexpr Id kLabels{"idem/labels", "1.0", 1};
+inline constexpr Id kGrains{"idem/grains", "1.0", 1};
+inline constexpr Id kAssembly{"idem/assembly", "1.0", 1};
+
+}  // namespace idem::schema

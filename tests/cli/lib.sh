@@ -1,0 +1,38 @@
+# Helpers for the CLI tests: each test script is run as  NAME.sh BIN_DIR SOURCE_DIR WORK_DIR.
+set -u
+BIN=$1
+SRC=$2
+WORK=$3
+rm -rf "$WORK"
+mkdir -p "$WORK"
+cd "$WORK"
+FAILED=0
+TOOLS="segment edt-build assemble-column simulate analyze synth-ct"
+
+# run CMD...: runs a tool, capturing stdout in out.txt, stderr in err.txt and the exit code in RC.
+run() {
+  "$@" >out.txt 2>err.txt
+  RC=$?
+}
+fail() {
+  echo "FAIL: $*"
+  echo "  --- stdout:"; sed 's/^/  /' out.txt 2>/dev/null | head -20
+  echo "  --- stderr:"; sed 's/^/  /' err.txt 2>/dev/null | head -20
+  FAILED=1
+}
+pass() { echo "ok: $*"; }
+# expect CODE WHAT: the last run exited with CODE.
+expect_rc() {
+  if [ "$RC" -eq "$1" ]; then pass "$2 (exit $RC)"; else fail "$2: exit $RC, expected $1"; fi
+}
+# expect_err TEXT WHAT: stderr of the last run contains TEXT (fixed string).
+expect_err() {
+  if grep -qF -- "$1" err.txt; then pass "$2"; else fail "$2: stderr lacks '$1'"; fi
+}
+expect_out() {
+  if grep -qF -- "$1" out.txt; then pass "$2"; else fail "$2: stdout lacks '$1'"; fi
+}
+finish() {
+  if [ "$FAILED" -ne 0 ]; then echo "some checks failed"; exit 1; fi
+  echo "all checks passed"
+}

@@ -1,0 +1,1 @@
+idem_tool(segment SOURCES main.cpp DEPENDS idem::io)

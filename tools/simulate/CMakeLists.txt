@@ -1,0 +1,1 @@
+idem_tool(simulate SOURCES main.cpp DEPENDS idem::io)

@@ -1,0 +1,1 @@
+idem_tool(synth-ct SOURCES main.cpp DEPENDS idem::image)
