@@ -29,10 +29,11 @@ idem_unit_test(test_core SOURCES unit/core/test_strings.cpp unit/core/test_cli.c
                DEPENDS idem::core)
 idem_unit_test(test_io SOURCES unit/io/test_config.cpp unit/io/test_h5.cpp unit/io/test_atomic.cpp
                DEPENDS idem::io)
-idem_unit_test(test_image SOURCES unit/image/test_synthetic_ct.cpp DEPENDS idem::image)
+idem_unit_test(test_image SOURCES unit/image/test_synthetic_ct.cpp unit/image/test_edt.cpp DEPENDS idem::image)
 
 idem_cli_test(help_version)
 idem_cli_test(config_errors)
 idem_cli_test(schema_errors)
 idem_cli_test(interrupt)
 idem_cli_test(sample_reproducible)
+idem_unit_test(test_levelset SOURCES unit/levelset/test_grid.cpp DEPENDS idem::levelset)

@@ -1,3 +1,3 @@
 idem_module(image
-  SOURCES src/synthetic_ct.cpp src/tiff_stack.cpp
+  SOURCES src/synthetic_ct.cpp src/tiff_stack.cpp src/edt.cpp
   DEPENDS idem::io Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs TBB::tbb)

@@ -1,0 +1,85 @@
+#include "idem/levelset/grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "idem/core/error.hpp"
+#include "idem/core/strings.hpp"
+
+namespace idem::levelset {
+
+Grid::Grid(const Eigen::Vector3d& origin, double spacing, const std::array<int, 3>& dims, std::vector<float> values,
+           double band)
+    : origin_(origin), h_(spacing), inv_h_(1.0 / spacing), dims_(dims), values_(std::move(values)), band_(band) {
+  if (!(spacing > 0)) throw SchemaError(cat("level-set grid spacing must be > 0, got ", spacing));
+  if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
+    throw SchemaError(cat("level-set grid needs at least 2 nodes per axis, got ", dims[0], "x", dims[1], "x", dims[2]));
+  const size_t n = static_cast<size_t>(dims[0]) * dims[1] * dims[2];
+  if (values_.size() != n)
+    throw SchemaError(cat("level-set grid has ", values_.size(), " values for ", n, " nodes"));
+}
+
+Eigen::Vector3d Grid::upper() const {
+  return origin_ + h_ * Eigen::Vector3d(dims_[0] - 1, dims_[1] - 1, dims_[2] - 1);
+}
+
+bool Grid::contains(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d u = upper();
+  return (p.array() >= origin_.array()).all() && (p.array() <= u.array()).all();
+}
+
+namespace {
+// Cell index and fraction along one axis, clamped into [0, n-2] x [0, 1].
+inline void locate(double g, int n, int& i, double& t) {
+  const double hi = n - 1;
+  if (g <= 0) {
+    i = 0;
+    t = 0;
+  } else if (g >= hi) {
+    i = n - 2;
+    t = 1;
+  } else {
+    i = static_cast<int>(g);
+    if (i > n - 2) i = n - 2;
+    t = g - i;
+  }
+}
+}  // namespace
+
+double Grid::value(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d unused;
+  return value_and_gradient(p, unused);
+}
+
+double Grid::value_and_gradient(const Eigen::Vector3d& p, Eigen::Vector3d& grad) const {
+  const Eigen::Vector3d g = (p - origin_) * inv_h_;
+  int i, j, k;
+  double tx, ty, tz;
+  locate(g.x(), dims_[0], i, tx);
+  locate(g.y(), dims_[1], j, ty);
+  locate(g.z(), dims_[2], k, tz);
+  const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
+  const float* c = &values_[k * sz + j * sy + i];
+  const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
+  const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
+  // Interpolate along x, then y, then z.
+  const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);
+  const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
+  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
+  double v = c0 + tz * (c1 - c0);
+  const double dx0 = (c100 - c000) + ty * ((c110 - c010) - (c100 - c000));
+  const double dx1 = (c101 - c001) + ty * ((c111 - c011) - (c101 - c001));
+  const double dy0 = c10 - c00, dy1 = c11 - c01;
+  grad = Eigen::Vector3d(dx0 + tz * (dx1 - dx0), dy0 + tz * (dy1 - dy0), c1 - c0) * inv_h_;
+  // Outside the box: add the distance to the box (the clamped point is the nearest one).
+  const Eigen::Vector3d lo = origin_, hi = upper();
+  const Eigen::Vector3d q = p.cwiseMax(lo).cwiseMin(hi);
+  const double outside = (p - q).norm();
+  if (outside > 0) {
+    v += outside;
+    grad.setZero();
+  }
+  return v;
+}
+
+}  // namespace idem::levelset
