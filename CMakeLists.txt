@@ -49,6 +49,7 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 if(IDEM_BUILD_TESTS)
   enable_testing()

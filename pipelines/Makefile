@@ -50,9 +50,15 @@ demo: sample
 	@echo "demo: the sample CT is in $(SAMPLE) and reproduces from its seed ($(OUT)/sample_check.txt)."
 	@echo "demo: stages not built yet: segment and edt-build (issue 3), simulate (4), assemble-column and analyze (5)."
 
-bench:
+# The fluid alone on the lid-driven cavity, beside OpenFOAM's icoFoam when installed (bench/).
+.PHONY: bench-cfd
+bench-cfd:
 	@mkdir -p $(OUT)/bench
-	@echo "bench: no benchmarks yet; they arrive with the stages they measure (issues 3, 4, 6, 7)."
+	BIN=$(BIN) bash $(ROOT)/bench/cavity_vs_icofoam.sh $(OUT)/bench
+
+bench: bench-cfd
+	@mkdir -p $(OUT)/bench
+	@echo "bench: the fluid benchmark (bench-cfd) wrote $(OUT)/bench/cfd_*.csv; the others arrive with their stages (issues 3, 4, 7)."
 
 clean:
 	rm -rf $(OUT)

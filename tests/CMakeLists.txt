@@ -9,8 +9,14 @@ function(idem_unit_test name)
   target_link_libraries(${name} PRIVATE ${U_DEPENDS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE IDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              IDEM_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  set(labels unit ${U_LABELS})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  if("slow" IN_LIST U_LABELS)
+    # Slow validations run as one CTest test per binary: gtest_discover_tests cannot carry a
+    # label list through its generated script.
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "unit;${U_LABELS}" TIMEOUT 3600)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  endif()
 endfunction()
 
 # A shell test running the built tools: tests/cli/NAME.sh BIN_DIR SOURCE_DIR WORK_DIR
@@ -37,3 +43,18 @@ idem_cli_test(schema_errors)
 idem_cli_test(interrupt)
 idem_cli_test(sample_reproducible)
 idem_unit_test(test_levelset SOURCES unit/levelset/test_grid.cpp DEPENDS idem::levelset)
+idem_unit_test(test_dem SOURCES unit/dem/test_contact.cpp unit/dem/test_dynamics.cpp unit/dem/test_run.cpp DEPENDS idem::dem)
+idem_unit_test(test_segment SOURCES unit/image/test_segment.cpp DEPENDS idem::image)
+idem_cli_test(segment_errors)
+idem_cli_test(segment_sample)
+idem_unit_test(test_cfd SOURCES unit/cfd/test_poisson.cpp unit/cfd/test_fluid_options.cpp unit/cfd/test_fluid_solver.cpp
+               unit/cfd/test_fluid_output.cpp unit/cfd/test_cavity.cpp DEPENDS idem::cfd)
+idem_unit_test(test_cfd_slow SOURCES unit/cfd/test_cavity_slow.cpp DEPENDS idem::cfd LABELS slow)
+idem_cli_test(fluid_cavity)
+idem_cli_test(fluid_xdmf)
+set_tests_properties(cli.fluid_xdmf PROPERTIES SKIP_RETURN_CODE 77)
+idem_unit_test(test_levelset_shapes SOURCES unit/levelset/test_mass_properties.cpp unit/levelset/test_nodes.cpp
+               unit/levelset/test_morphology.cpp unit/levelset/test_grain_files.cpp unit/levelset/test_edt_build.cpp
+               DEPENDS idem::levelset)
+idem_cli_test(edt_build)
+idem_cli_test(edt_build_threads LABELS slow)

@@ -1,1 +1,1 @@
-idem_tool(assemble-column SOURCES main.cpp DEPENDS idem::io)
+idem_tool(assemble-column SOURCES main.cpp DEPENDS idem::assembly)

@@ -1,1 +1,1 @@
-idem_tool(edt-build SOURCES main.cpp DEPENDS idem::io)
+idem_tool(edt-build SOURCES main.cpp DEPENDS idem::levelset)

@@ -1,1 +1,1 @@
-idem_tool(segment SOURCES main.cpp DEPENDS idem::io)
+idem_tool(segment SOURCES main.cpp DEPENDS idem::image)

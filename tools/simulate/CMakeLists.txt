@@ -1,1 +1,1 @@
-idem_tool(simulate SOURCES main.cpp DEPENDS idem::io)
+idem_tool(simulate SOURCES main.cpp DEPENDS idem::coupling)

@@ -151,6 +151,52 @@ void Group::write_raw(const std::string& name, hid_t type, const void* data,
   if (!options.unit.empty()) set_attr("unit", options.unit, name);
 }
 
+Appendable Group::create_appendable_raw(const std::string& name, hid_t type, const std::vector<hsize_t>& inner,
+                                        const DatasetOptions& options, hsize_t chunk_rows) const {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(chunk_rows, 1)};
+  for (auto d : inner) {
+    dims.push_back(d);
+    maxdims.push_back(d);
+    chunk.push_back(std::max<hsize_t>(d, 1));
+  }
+  Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()), H5Sclose);
+  Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_obj_track_times(dcpl.get(), false);
+  H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+  if (options.compression > 0) {
+    H5Pset_shuffle(dcpl.get());
+    H5Pset_deflate(dcpl.get(), static_cast<unsigned>(options.compression));
+  }
+  Id lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  hid_t ds = H5Dcreate2(id(), name.c_str(), type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT);
+  if (ds < 0) throw IoError(cat("cannot create dataset ", where(name)));
+  Appendable a;
+  a.id_ = std::make_shared<Id>(ds, H5Dclose);
+  a.inner_ = inner;
+  a.where_ = where(name);
+  if (!options.unit.empty()) set_attr("unit", options.unit, name);
+  return a;
+}
+
+void Appendable::append_raw(hid_t type, const void* data, hsize_t count) {
+  if (!valid()) throw IoError("internal: append to a closed dataset");
+  if (count == 0) return;
+  std::vector<hsize_t> dims{rows_ + count}, start{rows_}, block{count};
+  for (auto d : inner_) {
+    dims.push_back(d);
+    start.push_back(0);
+    block.push_back(d);
+  }
+  if (H5Dset_extent(id_->get(), dims.data()) < 0) throw IoError(cat("cannot extend ", where_));
+  Id fspace(H5Dget_space(id_->get()), H5Sclose);
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr);
+  Id mspace(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr), H5Sclose);
+  if (H5Dwrite(id_->get(), type, mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0)
+    throw IoError(cat("cannot write to ", where_, " (disk full?)"));
+  rows_ += count;
+}
+
 void Group::read_raw(const std::string& name, hid_t type, void* data) const {
   Id ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
   if (!ds.valid()) throw SchemaError(cat(where(name), ": missing dataset"));
@@ -219,6 +265,30 @@ void Group::set_attr(const std::string& name, const std::vector<double>& value, 
   Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
   Id a(H5Acreate2(obj.get(), name.c_str(), H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, value.data()) < 0)
+    throw IoError(cat("cannot write attribute '", name, "' on ", where(object)));
+}
+
+void Group::set_attr(const std::string& name, const std::vector<long>& value, const std::string& object) const {
+  Id obj = open_object(object);
+  replace_attr(obj.get(), name);
+  std::vector<std::int64_t> v(value.begin(), value.end());
+  hsize_t n = v.size();
+  Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  Id a(H5Acreate2(obj.get(), name.c_str(), H5T_NATIVE_INT64, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_INT64, v.data()) < 0)
+    throw IoError(cat("cannot write attribute '", name, "' on ", where(object)));
+}
+
+void Group::set_attr(const std::string& name, const std::vector<std::string>& value, const std::string& object) const {
+  Id obj = open_object(object);
+  replace_attr(obj.get(), name);
+  std::vector<const char*> p;
+  for (const auto& s : value) p.push_back(s.c_str());
+  hsize_t n = p.size();
+  Id type = vlen_string_type();
+  Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  Id a(H5Acreate2(obj.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Awrite(a.get(), type.get(), p.data()) < 0)
     throw IoError(cat("cannot write attribute '", name, "' on ", where(object)));
 }
 

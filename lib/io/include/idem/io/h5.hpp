@@ -59,6 +59,30 @@ struct DatasetOptions {
   std::vector<hsize_t> chunk;  // chunk shape; empty: chosen automatically when compressing
 };
 
+class Group;
+
+// A dataset that grows along its first dimension (frames of a run), chunked along it.
+class Appendable {
+ public:
+  Appendable() = default;
+  // Rows appended so far.
+  hsize_t rows() const { return rows_; }
+  // Appends `count` rows of the inner shape from `data` (row-major, native type T).
+  template <class T>
+  void append(const T* data, hsize_t count = 1) {
+    append_raw(native_type<T>(), data, count);
+  }
+  bool valid() const { return id_ && id_->valid(); }
+
+ private:
+  friend class Group;
+  void append_raw(hid_t type, const void* data, hsize_t count);
+  std::shared_ptr<Id> id_;
+  std::vector<hsize_t> inner_;
+  hsize_t rows_ = 0;
+  std::string where_;
+};
+
 class Group {
  public:
   Group() = default;
@@ -95,6 +119,13 @@ class Group {
     write_raw(name, native_type<T>(), rows.empty() ? nullptr : rows[0].data(), {rows.size(), N}, options);
   }
 
+  // A dataset of shape [0][inner...] that grows by appending rows; `chunk_rows` rows per chunk.
+  template <class T>
+  Appendable create_appendable(const std::string& name, const std::vector<hsize_t>& inner,
+                               const DatasetOptions& options = {}, hsize_t chunk_rows = 64) const {
+    return create_appendable_raw(name, native_type<T>(), inner, options, chunk_rows);
+  }
+
   // Reads a whole dataset, converting to T. SchemaError if missing or if `rank` (when >= 0)
   // or the trailing `width` (when > 0) do not match.
   template <class T>
@@ -129,6 +160,8 @@ class Group {
     set_attr(name, static_cast<long>(value), object);
   }
   void set_attr(const std::string& name, const std::vector<double>& value, const std::string& object = "") const;
+  void set_attr(const std::string& name, const std::vector<long>& value, const std::string& object = "") const;
+  void set_attr(const std::string& name, const std::vector<std::string>& value, const std::string& object = "") const;
   bool has_attr(const std::string& name, const std::string& object = "") const;
   std::string attr_string(const std::string& name, const std::string& object = "") const;
   double attr_double(const std::string& name, const std::string& object = "") const;
@@ -137,6 +170,8 @@ class Group {
  private:
   void write_raw(const std::string& name, hid_t type, const void* data, const std::vector<hsize_t>& shape,
                  const DatasetOptions& options) const;
+  Appendable create_appendable_raw(const std::string& name, hid_t type, const std::vector<hsize_t>& inner,
+                                   const DatasetOptions& options, hsize_t chunk_rows) const;
   void read_raw(const std::string& name, hid_t type, void* data) const;
   Id open_object(const std::string& object) const;
   [[noreturn]] void rank_mismatch(const std::string& name, const std::vector<hsize_t>& s, int rank) const;

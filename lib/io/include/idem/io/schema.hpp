@@ -13,5 +13,7 @@ struct Id {
 inline constexpr Id kLabels{"idem/labels", "1.0", 1};
 inline constexpr Id kGrains{"idem/grains", "1.0", 1};
 inline constexpr Id kAssembly{"idem/assembly", "1.0", 1};
+// Runs are H5MD 1.1 files; the root `schema` attribute names idem's layout inside them.
+inline constexpr Id kRun{"idem/run", "1.0", 1};
 
 }  // namespace idem::schema

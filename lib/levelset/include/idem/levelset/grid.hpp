@@ -46,6 +46,12 @@ class Grid {
   // φ at p and its gradient (of the interpolant; zero outside the grid's box).
   double value_and_gradient(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const;
 
+  // The contact query for a point known to lie inside the box: false, at the cost of one load,
+  // when the nearest node is more than `reach` (m) outside (then φ > 0 at p, since |∇φ| ≤ 1
+  // and p is within half a cell diagonal of that node, for reach ≥ √3/2·spacing); otherwise φ and,
+  // when φ < 0, its gradient. Returns true when φ < 0.
+  bool inside_query(const Eigen::Vector3d& p, double reach, double& phi, Eigen::Vector3d& gradient) const;
+
  private:
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double h_ = 1.0;

@@ -1,0 +1,33 @@
+#include "idem/cfd/grid.hpp"
+
+#include <algorithm>
+
+namespace idem::cfd {
+
+const char* boundary_type_name(BoundaryType type) {
+  switch (type) {
+    case BoundaryType::kWall: return "wall";
+    case BoundaryType::kSlip: return "slip";
+    case BoundaryType::kPeriodic: return "periodic";
+    case BoundaryType::kOutlet: return "outlet";
+  }
+  return "?";
+}
+
+const char* face_name(int face) {
+  static const char* kNames[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+  return kNames[face];
+}
+
+Field::Field(const std::array<int, 3>& cells, double value) {
+  // Indices −1 … n+1 along each axis: n + 3 planes.
+  const std::ptrdiff_t px = cells[0] + 3, py = cells[1] + 3, pz = cells[2] + 3;
+  sy_ = px;
+  sz_ = px * py;
+  offset_ = 1 + sy_ + sz_;
+  data_.assign(static_cast<std::size_t>(px * py * pz), value);
+}
+
+void Field::fill(double value) { std::fill(data_.begin(), data_.end(), value); }
+
+}  // namespace idem::cfd

@@ -1,0 +1,123 @@
+// Running the DEM over time: the time step (automatic or checked), frames and observables,
+// self-checks, checkpoints and restarts.
+//
+// Self-checks (DESIGN §5) stop the run with a NumericalError (exit 3) naming the grain, the step
+// and the likely cause, instead of writing garbage:
+//  - a position or velocity that is NaN or infinite;
+//  - an overlap deeper than the partner's level-set band (beyond it φ is clamped and the
+//    contact force is meaningless) or, for a grid without a band, a quarter of its diameter;
+//  - mechanical energy (kinetic + elastic − work of gravity) growing beyond its budget: with
+//    damping and friction it can only fall, apart from the work of external forces and moving
+//    walls, so growth above `energy_growth_tolerance` of the energy in play means instability.
+//
+// Checkpoints hold the whole state (grains, shear histories, frames and observables recorded so
+// far) in double precision, so a restart continues to the same bits as an uninterrupted run.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "idem/dem/engine.hpp"
+#include "idem/io/config.hpp"
+#include "idem/io/h5.hpp"
+#include "idem/io/h5md.hpp"
+
+namespace idem::dem {
+
+// The DEM's keys of the `simulate` section.
+struct DemSettings {
+  double safety = 0.1;                // automatic Δt as a fraction of the critical 2/ω
+  double expected_contact_nodes = 4;  // contact nodes per side assumed by the automatic Δt
+  bool force_time_step = false;       // accept a time_step beyond the stable limit
+  double checkpoint_interval = 0;     // minutes of wall time between checkpoints; 0: none
+  int observable_interval = 1;        // steps between observable samples
+  bool analytic_spheres = false;      // exact sphere-sphere contact for exact spheres (opt-in)
+  double energy_growth_tolerance = 0.1;  // fraction of the energy in play
+  int check_interval = 10;            // steps between energy checks
+
+  void read(config::Section& root);
+};
+
+// The time keys (end_time, time_step, output_interval) of the `simulate` section.
+struct TimeSettings {
+  double end_time = 0.45;           // s
+  std::optional<double> time_step;  // s; nullopt: automatic
+  double output_interval = 1e-3;    // s between frames
+};
+
+struct RunSummary {
+  std::int64_t steps = 0;
+  double time_step = 0;       // s
+  double critical_step = 0;   // s
+  double simulated = 0;       // s
+  int frames = 0;
+  double wall_seconds = 0;
+  std::uint64_t node_checks = 0;
+  double max_overlap = 0;     // m over the run
+};
+
+// Everything recorded during a run, kept until the run file is written.
+struct Recording {
+  std::vector<std::int64_t> frame_step;
+  std::vector<double> frame_time;
+  std::vector<io::ParticleFrame> frames;
+  std::vector<std::string> observable_names;
+  std::vector<std::string> observable_units;
+  std::vector<std::int64_t> observable_step;
+  std::vector<double> observable_time;
+  std::vector<std::vector<double>> observable_values;  // [observable][sample]
+};
+
+class Runner {
+ public:
+  // `system` is the initial state; `name` names grains in messages (e.g. "M01").
+  Runner(System& system, const TimeSettings& time, const DemSettings& settings);
+
+  // The time step in use and the critical one (s).
+  double time_step() const { return dt_; }
+  double critical_step() const { return critical_; }
+
+  // Restores a checkpoint written by a run with the same settings (SchemaError otherwise).
+  void restore(const std::string& checkpoint, const std::string& config_text);
+
+  // Runs to end_time. `checkpoint` is the checkpoint path (used when checkpoint_interval > 0),
+  // `config_text` is stored in it. `before_step` (may be empty) is called before each step with
+  // the engine (the coupling sets fluid forces there).
+  RunSummary run(const std::string& checkpoint, const std::string& config_text,
+                 const std::function<void(Engine&)>& before_step = {});
+
+  // Writes a checkpoint of the current state (atomically) with `config_text` to check a restart.
+  void save_checkpoint(const std::string& path, const std::string& config_text) const;
+
+  // Writes the run (H5MD) with root attributes `info`.
+  void write(const std::string& path, const h5::FileInfo& info) const;
+
+  const Recording& recording() const { return rec_; }
+  Engine& engine() { return engine_; }
+
+ private:
+  void record_frame();
+  void record_observables();
+  void check_state(double start_energy_budget);
+  void check_overlap() const;
+  double mechanical_energy() const;
+
+  System& sys_;
+  TimeSettings time_;
+  DemSettings settings_;
+  Engine engine_;
+  double dt_ = 0, critical_ = 0;
+  std::int64_t next_frame_ = 0;
+  Recording rec_;
+  double work_external_ = 0;   // J, by external forces (fluid) and moving walls
+  double energy0_ = 0;         // J, mechanical energy at t = 0 (relative to the start positions)
+  double budget_ = 0;          // J, the largest energy in play so far (scale of the energy check)
+  std::vector<Eigen::Vector3d> start_position_;
+  double max_overlap_ = 0;
+  bool has_external_ = false;  // external forces are set (a coupled run)
+};
+
+}  // namespace idem::dem

@@ -1,0 +1,91 @@
+// The DEM part of a YAML scene (../shared/DESIGN.md §3): gravity, material, shapes, grains and
+// walls. (The `fluid` section belongs to lib/cfd.) Shapes become level sets with surface nodes
+// through the same pipeline as CT grains (levelset::make_sphere/…/build_shape), or are read
+// from grains.h5 + grains.vdb.
+//
+//   scene:
+//     gravity: [0, 0, -9.81]
+//     material: {density: 2500, friction: 0.5, normal_stiffness: 2000, shear_stiffness: 800,
+//                global_damping: 20}
+//     shapes:
+//       ball:  {type: sphere, radius: 0.425e-3}
+//       egg:   {type: ellipsoid, semi_axes: [0.6e-3, 0.4e-3, 0.3e-3]}
+//       brick: {type: box, half_extents: [0.5e-3, 0.4e-3, 0.3e-3]}
+//       sand:  {type: grain, file: grains.h5, id: 17}
+//     grains:
+//       - {shape: ball, position: [0, 0, 1.0e-3]}
+//     walls:
+//       - {point: [0, 0, 0], normal: [0, 0, 1]}
+//
+// Orientation of a grain: body -> lab. For a primitive the reference frame is the primitive's
+// own (semi-axes / half-extents along x, y, z as written); for a grain from grains.h5 it is the
+// principal frame stored there.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "idem/dem/system.hpp"
+#include "idem/io/assembly_file.hpp"
+#include "idem/io/config.hpp"
+
+namespace idem::dem {
+
+struct ShapeSpec {
+  std::string name;
+  std::string type;                  // sphere | ellipsoid | box | grain
+  double radius = 0;                 // m (sphere)
+  std::array<double, 3> semi_axes{0, 0, 0};     // m (ellipsoid)
+  std::array<double, 3> half_extents{0, 0, 0};  // m (box)
+  std::string file;                  // grains.h5 (grain)
+  long id = 0;                       // grain id in the file (grain)
+  double voxels_per_diameter = 20;   // primitive rasterisation resolution
+  double node_spacing = 0;           // m; 0: the default fraction of the diameter
+};
+
+struct GrainSpec {
+  std::string shape;
+  std::array<double, 3> position{0, 0, 0};          // m
+  std::array<double, 3> velocity{0, 0, 0};          // m/s
+  std::array<double, 4> orientation{1, 0, 0, 0};    // w, x, y, z
+  std::array<double, 3> angular_velocity{0, 0, 0};  // rad/s, lab
+  bool fixed = false;
+};
+
+struct WallSpec {
+  std::string name;
+  std::array<double, 3> point{0, 0, 0};     // m
+  std::array<double, 3> normal{0, 0, 1};    // towards the grains
+  std::array<double, 3> velocity{0, 0, 0};  // m/s
+};
+
+// The system of an assembly file (assemble-column): its shapes, grains, walls and material,
+// with gravity `gravity` (m/s²).
+System system_from_assembly(const io::Assembly& assembly, const Eigen::Vector3d& gravity);
+
+struct DemScene {
+  std::array<double, 3> gravity{0, 0, -9.81};  // m/s²
+  Material material;
+  std::string contact_law = "per_node";  // per_node | traction
+  double poisson_ratio = 0.25;           // for the automatic shear stiffness
+  bool shear_given = false;
+  bool traction_given = false;
+  double smoothing = 1.0;                // voxels, Gaussian σ for primitives' level sets
+  double default_node_spacing = 0.1;     // fraction of the equivalent diameter
+  std::vector<ShapeSpec> shapes;
+  std::vector<GrainSpec> grains;
+  std::vector<WallSpec> walls;
+
+  // Reads the DEM keys of `scene` (the fluid is read by lib/cfd). ConfigError on a bad scene:
+  // an unknown shape type or shape name (with the closest), a zero normal or orientation,
+  // missing required keys.
+  void read(config::Section& root);
+  bool has_grains() const { return !grains.empty(); }
+
+  // Makes the level sets and nodes and places the grains. IoError / SchemaError (exit 2) when a
+  // grains.h5 is missing or wrong.
+  System build() const;
+};
+
+}  // namespace idem::dem

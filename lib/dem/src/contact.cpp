@@ -1,0 +1,185 @@
+#include "idem/dem/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace idem::dem {
+
+namespace {
+
+constexpr std::uint32_t kSecondGrain = 0x80000000u;
+
+// Per-node stiffness for the chosen law.
+struct Stiffness {
+  double kn, ks;
+};
+inline Stiffness node_stiffness(const Material& m, const Shape& s, int node) {
+  if (m.law == ContactLaw::kTraction)
+    return {m.normal_stiffness_per_area * s.node_area[node], m.shear_stiffness_per_area * s.node_area[node]};
+  return {m.normal_stiffness, m.shear_stiffness};
+}
+
+// Walks the previous step's sorted entries alongside the nodes being evaluated.
+class HistoryCursor {
+ public:
+  explicit HistoryCursor(const PairHistory* h)
+      : it_(h ? h->entries.data() : nullptr), end_(h ? h->entries.data() + h->entries.size() : nullptr) {}
+  // The remembered shear force for `key`, or zero.
+  Eigen::Vector3d find(std::uint32_t key) {
+    while (it_ != end_ && it_->node < key) ++it_;
+    if (it_ != end_ && it_->node == key) return Eigen::Vector3d(it_->force[0], it_->force[1], it_->force[2]);
+    return Eigen::Vector3d::Zero();
+  }
+
+ private:
+  const ShearEntry* it_;
+  const ShearEntry* end_;
+};
+
+// The shear force at a contact node after this step (eqs. 9-12): the old force rotated onto the
+// current tangent plane (keeping its magnitude), incremented by -k_s·v_t·Δt, capped at μ|F_n|.
+inline Eigen::Vector3d shear_force(Eigen::Vector3d fs, const Eigen::Vector3d& n, const Eigen::Vector3d& v_rel,
+                                   double ks, double dt, double mu, double fn) {
+  const double old = fs.norm();
+  if (old > 0) {
+    fs -= fs.dot(n) * n;
+    const double now = fs.norm();
+    fs = now > 1e-300 ? Eigen::Vector3d(fs * (old / now)) : Eigen::Vector3d::Zero();
+  }
+  const Eigen::Vector3d vt = v_rel - v_rel.dot(n) * n;
+  fs -= ks * dt * vt;
+  const double cap = mu * fn;
+  const double mag = fs.norm();
+  if (mag > cap) fs *= cap / mag;
+  return fs;
+}
+
+// Contacts of A's nodes with B's level set; forces on A (and reactions on B when b_moves).
+void nodes_in_level_set(const System& sys, int ia, int ib, std::uint32_t flag, double dt, HistoryCursor& cursor,
+                        PairResult& r, Eigen::Vector3d& fa, Eigen::Vector3d& ta, Eigen::Vector3d& fb,
+                        Eigen::Vector3d& tb) {
+  const Grain& A = sys.grains[ia];
+  const Grain& B = sys.grains[ib];
+  const Shape& sa = sys.shapes[A.shape];
+  const Shape& sb = sys.shapes[B.shape];
+  const Material& m = sys.material;
+  const Eigen::Matrix3d& Ra = A.rotation;
+  // One transform per node, A's body frame to B's: x_b = M x_a + t.
+  const Eigen::Matrix3d M = B.rotation.transpose() * Ra;
+  const Eigen::Vector3d t = B.rotation.transpose() * (A.position - B.position);
+  // Only A's nodes within B's bounding sphere can be inside B.
+  const double rb = sb.bounding_radius();
+  const Eigen::Vector3d centre_a = Ra.transpose() * (B.position - A.position);
+  const levelset::Grid& grid = sb.phi;
+  const Eigen::Vector3d lo = grid.lower(), hi = grid.upper();
+  // p is within half a cell diagonal (0.87 spacings) of the nearest node and |∇φ| ≤ 1, so a
+  // nearest value above 1.75 spacings means φ(p) > 0: the early exit never drops a contact.
+  const double reach = 1.75 * grid.spacing();
+  sa.for_nodes_near(centre_a, rb, [&](int i) {
+    const Eigen::Vector3d pb = M * sa.nodes[i] + t;
+    if (pb.squaredNorm() > rb * rb) return;
+    if ((pb.array() < lo.array()).any() || (pb.array() > hi.array()).any()) return;
+    ++r.node_checks;
+    Eigen::Vector3d grad;
+    double phi;
+    if (!grid.inside_query(pb, reach, phi, grad)) return;
+    const Eigen::Vector3d p = A.position + Ra * sa.nodes[i];
+    const double gn = grad.norm();
+    if (!(gn > 0)) return;
+    const Eigen::Vector3d n = B.rotation * (grad / gn);  // B's outward normal, lab
+    const Stiffness k = node_stiffness(m, sa, i);
+    const Eigen::Vector3d f_n = -k.kn * phi * n;         // pushes A out of B
+    const Eigen::Vector3d arm_a = p - A.position, arm_b = p - B.position;
+    const Eigen::Vector3d v_rel =
+        A.velocity + A.angular_velocity.cross(arm_a) - B.velocity - B.angular_velocity.cross(arm_b);
+    const std::uint32_t key = static_cast<std::uint32_t>(i) | flag;
+    const Eigen::Vector3d f_s = shear_force(cursor.find(key), n, v_rel, k.ks, dt, m.friction, f_n.norm());
+    r.history.entries.push_back({key, {f_s.x(), f_s.y(),
+                                       f_s.z()}});
+    const Eigen::Vector3d f = f_n + f_s;
+    fa += f;
+    ta += arm_a.cross(f);
+    fb -= f;
+    tb -= arm_b.cross(f);
+    ++r.contact_nodes;
+    r.elastic_energy += 0.5 * k.kn * phi * phi + (k.ks > 0 ? 0.5 * f_s.squaredNorm() / k.ks : 0.0);
+    if (phi < r.min_phi) {
+      r.min_phi = phi;
+      r.min_phi_grain = ia;
+    }
+  });
+}
+
+}  // namespace
+
+PairResult ContactModel::evaluate(const System& sys, const Pair& pair, double dt, const PairHistory* previous) const {
+  PairResult r;
+  r.history.key = pair.key();
+  HistoryCursor cursor(previous);
+  const Grain& A = sys.grains[pair.a];
+  const Shape& sa = sys.shapes[A.shape];
+  const Material& m = sys.material;
+  if (pair.b < 0) {
+    const Wall& w = sys.walls[-pair.b - 1];
+    const double dist = (A.position - w.point).dot(w.normal);
+    const Eigen::Vector3d nb = A.rotation.transpose() * w.normal;
+    for (int i = 0; i < static_cast<int>(sa.nodes.size()); ++i) {
+      const double phi = dist + sa.nodes[i].dot(nb);
+      if (phi >= 0) continue;
+      ++r.node_checks;
+      const Stiffness k = node_stiffness(m, sa, i);
+      const Eigen::Vector3d f_n = -k.kn * phi * w.normal;
+      const Eigen::Vector3d ra = A.rotation * sa.nodes[i];
+      const Eigen::Vector3d v_rel = A.velocity + A.angular_velocity.cross(ra) - w.velocity;
+      const std::uint32_t key = static_cast<std::uint32_t>(i);
+      const Eigen::Vector3d f_s = shear_force(cursor.find(key), w.normal, v_rel, k.ks, dt, m.friction, f_n.norm());
+      r.history.entries.push_back({key, {f_s.x(), f_s.y(),
+                                         f_s.z()}});
+      const Eigen::Vector3d f = f_n + f_s;
+      r.force_a += f;
+      r.torque_a += ra.cross(f);
+      ++r.contact_nodes;
+      r.elastic_energy += 0.5 * k.kn * phi * phi + (k.ks > 0 ? 0.5 * f_s.squaredNorm() / k.ks : 0.0);
+      if (phi < r.min_phi) {
+        r.min_phi = phi;
+        r.min_phi_grain = pair.a;
+      }
+    }
+    return r;
+  }
+  const Grain& B = sys.grains[pair.b];
+  const Shape& sb = sys.shapes[B.shape];
+  if (analytic_spheres && sa.sphere_radius && sb.sphere_radius) {
+    // One contact at the closest approach, stiffness k_n (per contact), as for DEM spheres.
+    const Eigen::Vector3d d = B.position - A.position;
+    const double dist = d.norm();
+    const double overlap = *sa.sphere_radius + *sb.sphere_radius - dist;
+    if (overlap <= 0 || dist <= 0) return r;
+    const Eigen::Vector3d n = -d / dist;  // B's outward normal at the contact, towards A
+    const Eigen::Vector3d p = A.position - n * (*sa.sphere_radius - 0.5 * overlap);
+    const Eigen::Vector3d ra = p - A.position, rb = p - B.position;
+    const Eigen::Vector3d v_rel = A.velocity + A.angular_velocity.cross(ra) - B.velocity - B.angular_velocity.cross(rb);
+    const Eigen::Vector3d f_n = m.normal_stiffness * overlap * n;
+    const Eigen::Vector3d f_s =
+        shear_force(cursor.find(0), n, v_rel, m.shear_stiffness, dt, m.friction, f_n.norm());
+    r.history.entries.push_back({0, {f_s.x(), f_s.y(),
+                                     f_s.z()}});
+    const Eigen::Vector3d f = f_n + f_s;
+    r.force_a = f;
+    r.torque_a = ra.cross(f);
+    r.force_b = -f;
+    r.torque_b = -rb.cross(f);
+    r.contact_nodes = 1;
+    r.min_phi = -overlap;
+    r.min_phi_grain = pair.a;
+    r.elastic_energy = 0.5 * m.normal_stiffness * overlap * overlap +
+                       (m.shear_stiffness > 0 ? 0.5 * f_s.squaredNorm() / m.shear_stiffness : 0.0);
+    return r;
+  }
+  nodes_in_level_set(sys, pair.a, pair.b, 0, dt, cursor, r, r.force_a, r.torque_a, r.force_b, r.torque_b);
+  nodes_in_level_set(sys, pair.b, pair.a, kSecondGrain, dt, cursor, r, r.force_b, r.torque_b, r.force_a,
+                     r.torque_a);
+  return r;
+}
+
+}  // namespace idem::dem

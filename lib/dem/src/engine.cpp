@@ -1,0 +1,226 @@
+#include "idem/dem/engine.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace idem::dem {
+
+void System::assign_mass_properties() {
+  for (auto& g : grains) {
+    const Shape& s = shapes.at(g.shape);
+    g.mass = material.density * s.volume;
+    g.inertia = material.density * s.inertia_per_density;
+    g.update_derived();
+  }
+}
+
+Engine::Engine(System& system) : sys_(system) {}
+
+void Engine::build_candidates() {
+  candidates_.clear();
+  const int n = static_cast<int>(sys_.grains.size());
+  double rmax = 0;
+  for (const auto& g : sys_.grains) rmax = std::max(rmax, sys_.shapes[g.shape].bounding_radius());
+  skin_ = 0.2 * rmax;
+  reference_.resize(n);
+  for (int i = 0; i < n; ++i) reference_[i] = sys_.grains[i].position;
+  if (n > 1 && rmax > 0) {
+    // Sorted cell keys: no dense grid, so a grain flying far away costs nothing.
+    const double cell = 2.0 * rmax + skin_;
+    struct Item {
+      std::int64_t cx, cy, cz;
+      int grain;
+    };
+    auto less = [](const Item& a, const Item& b) {
+      if (a.cx != b.cx) return a.cx < b.cx;
+      if (a.cy != b.cy) return a.cy < b.cy;
+      if (a.cz != b.cz) return a.cz < b.cz;
+      return a.grain < b.grain;
+    };
+    std::vector<Item> items(n);
+    for (int i = 0; i < n; ++i) {
+      const auto& p = sys_.grains[i].position;
+      items[i] = {static_cast<std::int64_t>(std::floor(p.x() / cell)), static_cast<std::int64_t>(std::floor(p.y() / cell)),
+                  static_cast<std::int64_t>(std::floor(p.z() / cell)), i};
+    }
+    std::vector<Item> sorted = items;
+    std::sort(sorted.begin(), sorted.end(), less);
+    for (int i = 0; i < n; ++i) {
+      const Item& me = items[i];
+      const Grain& a = sys_.grains[i];
+      const double ra = sys_.shapes[a.shape].bounding_radius();
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dz = -1; dz <= 1; ++dz) {
+            const Item lo{me.cx + dx, me.cy + dy, me.cz + dz, -1};
+            auto it = std::lower_bound(sorted.begin(), sorted.end(), lo, less);
+            for (; it != sorted.end() && it->cx == lo.cx && it->cy == lo.cy && it->cz == lo.cz; ++it) {
+              const int j = it->grain;
+              if (j <= i) continue;
+              const Grain& b = sys_.grains[j];
+              if (a.fixed && b.fixed) continue;
+              const double rr = ra + sys_.shapes[b.shape].bounding_radius() + skin_;
+              if ((a.position - b.position).squaredNorm() < rr * rr) candidates_.push_back({i, j});
+            }
+          }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const Grain& g = sys_.grains[i];
+    if (g.fixed) continue;
+    const double r = sys_.shapes[g.shape].bounding_radius() + skin_;
+    for (int w = 0; w < static_cast<int>(sys_.walls.size()); ++w) {
+      const Wall& wall = sys_.walls[w];
+      if ((g.position - wall.point).dot(wall.normal) < r) candidates_.push_back({i, -(w + 1)});
+    }
+  }
+  std::sort(candidates_.begin(), candidates_.end(), [](const Pair& x, const Pair& y) { return x.key() < y.key(); });
+}
+
+void Engine::broad_phase() {
+  const size_t n = sys_.grains.size();
+  bool rebuild = reference_.size() != n;
+  for (size_t i = 0; !rebuild && i < n; ++i)
+    rebuild = (sys_.grains[i].position - reference_[i]).squaredNorm() > 0.25 * skin_ * skin_;
+  if (rebuild) build_candidates();
+  pairs_.clear();
+  for (const Pair& p : candidates_) {
+    const Grain& a = sys_.grains[p.a];
+    const double ra = sys_.shapes[a.shape].bounding_radius();
+    if (p.b >= 0) {
+      const Grain& b = sys_.grains[p.b];
+      const double rr = ra + sys_.shapes[b.shape].bounding_radius();
+      if ((a.position - b.position).squaredNorm() < rr * rr) pairs_.push_back(p);
+    } else {
+      const Wall& w = sys_.walls[-p.b - 1];
+      if (!w.active || (w.release_time >= 0 && time >= w.release_time)) continue;
+      if ((a.position - w.point).dot(w.normal) < ra) pairs_.push_back(p);
+    }
+  }
+}
+
+void Engine::compute_forces(double dt) {
+  // The grains' derived state (rotation, angular velocity) is current: integrate() and the
+  // setters keep it so.
+  broad_phase();
+  results_.resize(pairs_.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pairs_.size(), 4), [&](const auto& range) {
+    for (size_t k = range.begin(); k < range.end(); ++k) {
+      const std::uint64_t key = pairs_[k].key();
+      auto it = std::lower_bound(history_.begin(), history_.end(), key,
+                                 [](const PairHistory& h, std::uint64_t v) { return h.key < v; });
+      const PairHistory* prev = (it != history_.end() && it->key == key) ? &*it : nullptr;
+      results_[k] = model_.evaluate(sys_, pairs_[k], dt, prev);
+    }
+  });
+  const size_t n = sys_.grains.size();
+  force_.assign(n, Eigen::Vector3d::Zero());
+  torque_.assign(n, Eigen::Vector3d::Zero());
+  stats_ = ContactStats{};
+  wall_power_ = 0;
+  std::vector<PairHistory> next;
+  next.reserve(results_.size());
+  for (size_t k = 0; k < pairs_.size(); ++k) {
+    PairResult& r = results_[k];
+    const Pair& p = pairs_[k];
+    force_[p.a] += r.force_a;
+    torque_[p.a] += r.torque_a;
+    if (p.b >= 0) {
+      force_[p.b] += r.force_b;
+      torque_[p.b] += r.torque_b;
+    } else {
+      wall_power_ += r.force_a.dot(sys_.walls[-p.b - 1].velocity);
+    }
+    stats_.node_checks += r.node_checks;
+    if (r.contact_nodes) {
+      stats_.contact_nodes += r.contact_nodes;
+      ++stats_.contact_pairs;
+      stats_.elastic_energy += r.elastic_energy;
+      if (-r.min_phi > stats_.max_overlap) {
+        stats_.max_overlap = -r.min_phi;
+        stats_.max_overlap_grain = r.min_phi_grain;
+        stats_.max_overlap_partner = r.min_phi_grain == p.a ? p.b : p.a;
+      }
+      next.push_back(std::move(r.history));
+    }
+  }
+  history_.swap(next);
+  for (size_t i = 0; i < n; ++i) {
+    const Grain& g = sys_.grains[i];
+    force_[i] += g.mass * sys_.gravity + g.external_force;
+    torque_[i] += g.external_torque;
+  }
+}
+
+void Engine::step(double dt) {
+  compute_forces(dt);
+  const double gamma = sys_.material.global_damping;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, sys_.grains.size(), 64), [&](const auto& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) integrate(sys_.grains[i], force_[i], torque_[i], dt, gamma);
+  });
+  ++step_count;
+  time += dt;
+}
+
+namespace {
+// cos and sin of x; for the tiny angles of a DEM step (|x| < 1e-3) by their Taylor series, which
+// there agree with libm to the last bit (the next terms are below 1e-25) at a fraction of the cost.
+inline void cos_sin(double x, double& c, double& s) {
+  if (std::fabs(x) < 1e-3) {
+    const double x2 = x * x;
+    s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0));
+    c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
+  } else {
+    c = std::cos(x);
+    s = std::sin(x);
+  }
+}
+
+// Rotation about body axis `axis` for time tau of the sub-Hamiltonian L_axis²/(2 I_axis).
+inline void rotate_about_body_axis(Grain& g, int axis, double tau) {
+  const double theta = tau * g.body_momentum[axis] / g.inertia[axis];
+  if (theta == 0) return;
+  double c, s;
+  cos_sin(0.5 * theta, c, s);
+  Eigen::Quaterniond r(c, 0, 0, 0);
+  r.vec()[axis] = s;
+  g.orientation = g.orientation * r;
+  // The body-frame momentum turns the other way: L_b ← Rot_axis(-θ) L_b (double-angle forms).
+  const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+  const double ct = 1.0 - 2.0 * s * s, st = 2.0 * s * c;
+  const double li = g.body_momentum[i], lj = g.body_momentum[j];
+  g.body_momentum[i] = ct * li + st * lj;
+  g.body_momentum[j] = -st * li + ct * lj;
+}
+}  // namespace
+
+void free_rotation(Grain& g, double dt) {
+  rotate_about_body_axis(g, 0, 0.5 * dt);
+  rotate_about_body_axis(g, 1, 0.5 * dt);
+  rotate_about_body_axis(g, 2, dt);
+  rotate_about_body_axis(g, 1, 0.5 * dt);
+  rotate_about_body_axis(g, 0, 0.5 * dt);
+  g.orientation.normalize();
+}
+
+void integrate(Grain& g, const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double dt, double gamma) {
+  if (g.fixed) {
+    g.velocity.setZero();
+    g.body_momentum.setZero();
+    g.update_derived();
+    return;
+  }
+  const double a = 1.0 - 0.5 * gamma * dt, b = 1.0 / (1.0 + 0.5 * gamma * dt);
+  g.velocity = (a * g.velocity + (dt / g.mass) * force) * b;
+  g.position += dt * g.velocity;
+  const Eigen::Matrix3d& R = g.rotation;  // current: kept by update_derived()
+  Eigen::Vector3d L = R * g.body_momentum;
+  L = (a * L + dt * torque) * b;
+  g.body_momentum = R.transpose() * L;
+  free_rotation(g, dt);
+  g.update_derived();
+}
+
+}  // namespace idem::dem

@@ -1,0 +1,383 @@
+#include "idem/dem/run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "idem/core/check.hpp"
+#include "idem/core/error.hpp"
+#include "idem/core/interrupt.hpp"
+#include "idem/core/log.hpp"
+#include "idem/core/progress.hpp"
+#include "idem/core/strings.hpp"
+#include "idem/core/timer.hpp"
+#include "idem/dem/timestep.hpp"
+
+namespace idem::dem {
+
+using config::Range;
+
+void DemSettings::read(config::Section& root) {
+  config::Section s = root.section("simulate");
+  s.read("safety", safety, {"", Range::open_closed(0, 1), "automatic time step as a fraction of the critical 2/omega"});
+  s.read("expected_contact_nodes", expected_contact_nodes,
+         {"", Range::at_least(1), "contact nodes per side assumed for the automatic time step"});
+  s.read("force_time_step", force_time_step, {"", {}, "accept a time_step beyond the stable limit"});
+  s.read("checkpoint_interval", checkpoint_interval,
+         {"min", Range::non_negative(), "wall-clock minutes between checkpoints; 0: none"});
+  s.read("observable_interval", observable_interval, {"steps", Range::at_least(1), "steps between observable samples"});
+  s.read("analytic_spheres", analytic_spheres, {"", {}, "exact sphere-sphere contact for exact spheres (opt-in)"});
+  s.read("energy_growth_tolerance", energy_growth_tolerance,
+         {"", Range::positive(), "allowed growth of mechanical energy, fraction of the energy in play"});
+  s.read("check_interval", check_interval, {"steps", Range::at_least(1), "steps between energy checks"});
+}
+
+namespace {
+std::string partner_name(int p) { return p >= 0 ? cat("grain ", p) : cat("wall ", -p - 1); }
+}  // namespace
+
+Runner::Runner(System& system, const TimeSettings& time, const DemSettings& settings)
+    : sys_(system), time_(time), settings_(settings), engine_(system) {
+  engine_.contact_model().analytic_spheres = settings.analytic_spheres;
+  const TimeStep ts = stable_time_step(sys_, settings_.expected_contact_nodes, settings_.safety);
+  critical_ = ts.critical;
+  if (time_.time_step) {
+    dt_ = *time_.time_step;
+    if (dt_ > critical_ && !settings_.force_time_step)
+      throw ConfigError(cat("simulate.time_step = ", dt_, " s is beyond the stable limit ", critical_,
+                            " s (2/omega of the stiffest contact: ", ts.reason,
+                            "); use a smaller step, 'auto', or set simulate.force_time_step: true"));
+  } else {
+    dt_ = ts.chosen;
+  }
+  if (!std::isfinite(dt_)) dt_ = std::min(time_.output_interval, time_.end_time) / 10.0;
+  for (auto& g : sys_.grains) g.update_derived();
+  start_position_.clear();
+  for (const auto& g : sys_.grains) start_position_.push_back(g.position);
+  rec_.observable_names = {"kinetic_energy_x",       "kinetic_energy_y", "kinetic_energy_z",
+                           "kinetic_energy_rotational", "max_overlap",  "contact_nodes",
+                           "contact_pairs",           "elastic_energy"};
+  rec_.observable_units = {"J", "J", "J", "J", "m", "1", "1", "J"};
+  rec_.observable_values.assign(rec_.observable_names.size(), {});
+}
+
+double Runner::mechanical_energy() const {
+  double e = engine_.stats().elastic_energy;
+  for (size_t i = 0; i < sys_.grains.size(); ++i) {
+    const Grain& g = sys_.grains[i];
+    e += g.kinetic_energy() - g.mass * sys_.gravity.dot(g.position - start_position_[i]);
+  }
+  return e;
+}
+
+void Runner::record_frame() {
+  io::ParticleFrame f;
+  for (const auto& g : sys_.grains) {
+    f.position.push_back({g.position.x(), g.position.y(), g.position.z()});
+    f.orientation.push_back({g.orientation.w(), g.orientation.x(), g.orientation.y(), g.orientation.z()});
+    f.velocity.push_back({g.velocity.x(), g.velocity.y(), g.velocity.z()});
+    f.angular_velocity.push_back({g.angular_velocity.x(), g.angular_velocity.y(), g.angular_velocity.z()});
+  }
+  rec_.frame_step.push_back(engine_.step_count);
+  rec_.frame_time.push_back(engine_.time);
+  rec_.frames.push_back(std::move(f));
+}
+
+void Runner::record_observables() {
+  const double n = std::max<size_t>(sys_.grains.size(), 1);
+  double ex = 0, ey = 0, ez = 0, er = 0;
+  for (const auto& g : sys_.grains) {
+    ex += 0.5 * g.mass * g.velocity.x() * g.velocity.x();
+    ey += 0.5 * g.mass * g.velocity.y() * g.velocity.y();
+    ez += 0.5 * g.mass * g.velocity.z() * g.velocity.z();
+    er += 0.5 * g.body_momentum.cwiseAbs2().cwiseQuotient(g.inertia).sum();
+  }
+  const auto& s = engine_.stats();
+  const double values[] = {ex / n, ey / n, ez / n, er / n, s.max_overlap, double(s.contact_nodes),
+                           double(s.contact_pairs), s.elastic_energy};
+  rec_.observable_step.push_back(engine_.step_count);
+  rec_.observable_time.push_back(engine_.time);
+  for (size_t k = 0; k < rec_.observable_values.size(); ++k) rec_.observable_values[k].push_back(values[k]);
+}
+
+void Runner::check_overlap() const {
+  auto when = [&] { return cat("step ", engine_.step_count, " (t = ", engine_.time, " s)"); };
+  const ContactStats& s = engine_.stats();
+  if (s.max_overlap > 0 && s.max_overlap_grain >= 0) {
+    const int partner = s.max_overlap_partner;
+    double limit;
+    if (partner >= 0) {
+      const Shape& sh = sys_.shapes[sys_.grains[partner].shape];
+      limit = sh.phi.band() > 0 ? 0.95 * sh.phi.band() : 0.25 * sh.equivalent_diameter;
+    } else {
+      limit = 0.25 * sys_.shapes[sys_.grains[s.max_overlap_grain].shape].equivalent_diameter;
+    }
+    if (s.max_overlap > limit)
+      throw NumericalError(cat("grain ", s.max_overlap_grain, " overlaps ", partner_name(partner), " by ",
+                               s.max_overlap, " m at ", when(), ", beyond the level set's band (", limit,
+                               " m): the contact cannot be resolved. Likely cause: ",
+                               engine_.step_count <= 1 ? "grains placed overlapping at t = 0"
+                                                       : "a time step too large for the impact speed and stiffness"));
+  }
+}
+
+void Runner::check_state(double budget) {
+  auto when = [&] { return cat("step ", engine_.step_count, " (t = ", engine_.time, " s)"); };
+  for (size_t i = 0; i < sys_.grains.size(); ++i) {
+    const Grain& g = sys_.grains[i];
+    if (!g.position.allFinite() || !g.velocity.allFinite() || !g.body_momentum.allFinite())
+      throw NumericalError(cat("grain ", i, " has a non-finite position or velocity at ", when(),
+                               ": the time step (", dt_, " s) is probably beyond the stable limit (", critical_,
+                               " s) or the contact stiffness too high"));
+  }
+  check_overlap();
+  if (engine_.step_count % settings_.check_interval == 0) {
+    const double growth = mechanical_energy() - energy0_ - work_external_;
+    if (growth > settings_.energy_growth_tolerance * budget && growth > 1e-30) {
+      int fastest = 0;
+      double kmax = -1;
+      for (size_t i = 0; i < sys_.grains.size(); ++i)
+        if (sys_.grains[i].kinetic_energy() > kmax) {
+          kmax = sys_.grains[i].kinetic_energy();
+          fastest = static_cast<int>(i);
+        }
+      throw NumericalError(cat("mechanical energy grew by ", growth, " J without a source at ", when(),
+                               " (budget ", budget, " J); the most energetic grain is ", fastest,
+                               ". Likely cause: the time step (", dt_, " s, critical ", critical_,
+                               " s) is too large for the contact stiffness"));
+    }
+  }
+}
+
+RunSummary Runner::run(const std::string& checkpoint, const std::string& config_text,
+                       const std::function<void(Engine&)>& before_step) {
+  RunSummary sum;
+  sum.time_step = dt_;
+  sum.critical_step = critical_;
+  const std::int64_t total_steps = static_cast<std::int64_t>(std::ceil(time_.end_time / dt_ - 1e-9));
+  if (engine_.step_count == 0) {
+    engine_.compute_forces(dt_);  // forces and stats at t = 0 for the first frame
+    check_overlap();
+    energy0_ = mechanical_energy();
+    // compute_forces advanced the shear histories by one increment; start them afresh.
+    engine_.history().clear();
+    record_frame();
+    record_observables();
+    next_frame_ = 1;
+  }
+  Progress progress("simulate", total_steps - engine_.step_count, "steps");
+  Timer wall, since_checkpoint;
+  while (engine_.step_count < total_steps) {
+    if (before_step) {
+      before_step(engine_);
+      has_external_ = true;
+    }
+    // Work of external forces and moving walls over this step, at the mid-step velocities.
+    engine_.step(dt_);
+    double ext = engine_.wall_power();
+    if (has_external_)
+      for (const auto& g : sys_.grains) ext += g.external_force.dot(g.velocity) + g.external_torque.dot(g.angular_velocity);
+    work_external_ += ext * dt_;
+    if (engine_.step_count % settings_.check_interval == 0) {
+      double in_play = 0;
+      for (size_t i = 0; i < sys_.grains.size(); ++i) {
+        const Grain& g = sys_.grains[i];
+        in_play += std::fabs(g.mass * sys_.gravity.dot(g.position - start_position_[i])) + g.kinetic_energy();
+      }
+      budget_ = std::max({budget_, in_play + engine_.stats().elastic_energy, std::fabs(energy0_), std::fabs(work_external_)});
+    }
+    max_overlap_ = std::max(max_overlap_, engine_.stats().max_overlap);
+    sum.node_checks += engine_.stats().node_checks;
+    check_state(budget_);
+    if (engine_.step_count % settings_.observable_interval == 0) record_observables();
+    if (engine_.time >= next_frame_ * time_.output_interval - 0.5 * dt_ || engine_.step_count == total_steps) {
+      record_frame();
+      ++next_frame_;
+    }
+    progress.advance();
+    if (settings_.checkpoint_interval > 0 && since_checkpoint.seconds() >= 60.0 * settings_.checkpoint_interval) {
+      save_checkpoint(checkpoint, config_text);
+      since_checkpoint.restart();
+    }
+  }
+  progress.finish();
+  sum.steps = engine_.step_count;
+  sum.simulated = engine_.time;
+  sum.frames = static_cast<int>(rec_.frames.size());
+  sum.wall_seconds = wall.seconds();
+  sum.max_overlap = max_overlap_;
+  return sum;
+}
+
+void Runner::write(const std::string& path, const h5::FileInfo& info) const {
+  io::H5mdWriter w(path, info, sys_.grains.size());
+  for (size_t f = 0; f < rec_.frames.size(); ++f) w.write_frame(rec_.frame_step[f], rec_.frame_time[f], rec_.frames[f]);
+  auto& root = w.file().root();
+  h5::Group obs = root.require_group("observables");
+  for (size_t k = 0; k < rec_.observable_names.size(); ++k) {
+    h5::Group g = obs.create_group(rec_.observable_names[k]);
+    g.write("step", rec_.observable_step);
+    g.write("time", rec_.observable_time, {"s"});
+    g.write("value", rec_.observable_values[k], {rec_.observable_units[k]});
+  }
+  obs.set_attr("description",
+               "kinetic_energy_x/y/z: mean over grains of m v_x^2/2 (and y, z); kinetic_energy_rotational: mean of "
+               "L.omega/2; max_overlap: deepest contact node; contact_nodes, contact_pairs: counts; elastic_energy: total");
+  h5::Group p = root.require_group("parameters");
+  p.set_attr("time_step", dt_);
+  p.set_attr("critical_time_step", critical_);
+  p.set_attr("grains", static_cast<long>(sys_.grains.size()));
+  std::vector<long> shapes;
+  for (const auto& g : sys_.grains) shapes.push_back(g.shape);
+  p.write("grain_shape", shapes);
+  w.commit();
+}
+
+// ------------------------------------------------------------------------------ checkpoints
+
+namespace {
+constexpr const char* kCheckpointSchema = "idem/checkpoint";
+}
+
+void Runner::save_checkpoint(const std::string& path, const std::string& config_text) const {
+  h5::File f = h5::File::create(path);
+  f.write_info({kCheckpointSchema, "1.0", "simulate", config_text, ""});
+  auto& r = f.root();
+  r.set_attr("step", static_cast<long>(engine_.step_count));
+  r.set_attr("time", engine_.time);
+  r.set_attr("time_step", dt_);
+  r.set_attr("next_frame", static_cast<long>(next_frame_));
+  r.set_attr("work_external", work_external_);
+  r.set_attr("energy0", energy0_);
+  r.set_attr("energy_budget", budget_);
+  r.set_attr("max_overlap", max_overlap_);
+  const size_t n = sys_.grains.size();
+  std::vector<std::array<double, 3>> x(n), v(n), l(n), x0(n);
+  std::vector<std::array<double, 4>> q(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Grain& g = sys_.grains[i];
+    x[i] = {g.position.x(), g.position.y(), g.position.z()};
+    v[i] = {g.velocity.x(), g.velocity.y(), g.velocity.z()};
+    l[i] = {g.body_momentum.x(), g.body_momentum.y(), g.body_momentum.z()};
+    q[i] = {g.orientation.w(), g.orientation.x(), g.orientation.y(), g.orientation.z()};
+    x0[i] = {start_position_[i].x(), start_position_[i].y(), start_position_[i].z()};
+  }
+  r.write("state/position", x);
+  r.write("state/velocity", v);
+  r.write("state/body_momentum", l);
+  r.write("state/orientation", q);
+  r.write("state/start_position", x0);
+  std::vector<long> active;
+  for (const auto& w : sys_.walls) active.push_back(w.active);
+  r.write("state/wall_active", active);
+  // Shear histories, flattened.
+  std::vector<std::uint64_t> keys;
+  std::vector<std::int64_t> offsets{0};
+  std::vector<std::uint32_t> nodes;
+  std::vector<std::array<double, 3>> forces;
+  for (const auto& h : const_cast<Engine&>(engine_).history()) {
+    keys.push_back(h.key);
+    for (const auto& e : h.entries) {
+      nodes.push_back(e.node);
+      forces.push_back({e.force[0], e.force[1], e.force[2]});
+    }
+    offsets.push_back(static_cast<std::int64_t>(nodes.size()));
+  }
+  r.write("history/key", keys);
+  r.write("history/offset", offsets);
+  r.write("history/node", nodes);
+  r.write("history/force", forces);
+  // The recording so far.
+  const size_t frames = rec_.frames.size();
+  std::vector<double> fx, fq, fv, fw;
+  for (const auto& fr : rec_.frames) {
+    for (auto& a : fr.position) fx.insert(fx.end(), a.begin(), a.end());
+    for (auto& a : fr.orientation) fq.insert(fq.end(), a.begin(), a.end());
+    for (auto& a : fr.velocity) fv.insert(fv.end(), a.begin(), a.end());
+    for (auto& a : fr.angular_velocity) fw.insert(fw.end(), a.begin(), a.end());
+  }
+  r.write("recording/frame_step", rec_.frame_step);
+  r.write("recording/frame_time", rec_.frame_time);
+  r.write("recording/position", fx.data(), {frames, n, 3});
+  r.write("recording/orientation", fq.data(), {frames, n, 4});
+  r.write("recording/velocity", fv.data(), {frames, n, 3});
+  r.write("recording/angular_velocity", fw.data(), {frames, n, 3});
+  r.write("recording/observable_step", rec_.observable_step);
+  r.write("recording/observable_time", rec_.observable_time);
+  for (size_t k = 0; k < rec_.observable_names.size(); ++k)
+    r.write("recording/observable_" + rec_.observable_names[k], rec_.observable_values[k]);
+  f.commit();
+  log::info("checkpoint at step ", engine_.step_count, " (t = ", engine_.time, " s): ", path);
+}
+
+void Runner::restore(const std::string& path, const std::string& config_text) {
+  h5::File f = h5::File::open(path, kCheckpointSchema, 1);
+  const auto& r = f.root();
+  if (f.read_info().config != config_text)
+    throw SchemaError(cat(path, ": this checkpoint was written with other settings; restart with the same "
+                                "configuration and input (compare its 'config' attribute with --print-config)"));
+  const size_t n = sys_.grains.size();
+  auto x = r.read_rows<double, 3>("state/position");
+  if (x.size() != n) throw SchemaError(cat(path, ": holds ", x.size(), " grains, the scene has ", n));
+  auto v = r.read_rows<double, 3>("state/velocity");
+  auto l = r.read_rows<double, 3>("state/body_momentum");
+  auto q = r.read_rows<double, 4>("state/orientation");
+  auto x0 = r.read_rows<double, 3>("state/start_position");
+  auto active = r.read<long>("state/wall_active");
+  if (active.size() != sys_.walls.size()) throw SchemaError(cat(path, ": wall count differs from the scene"));
+  for (size_t i = 0; i < n; ++i) {
+    Grain& g = sys_.grains[i];
+    g.position = {x[i][0], x[i][1], x[i][2]};
+    g.velocity = {v[i][0], v[i][1], v[i][2]};
+    g.body_momentum = {l[i][0], l[i][1], l[i][2]};
+    g.orientation = Eigen::Quaterniond(q[i][0], q[i][1], q[i][2], q[i][3]);
+    start_position_[i] = {x0[i][0], x0[i][1], x0[i][2]};
+    g.update_derived();
+  }
+  for (size_t w = 0; w < sys_.walls.size(); ++w) sys_.walls[w].active = active[w] != 0;
+  engine_.step_count = static_cast<std::int64_t>(r.attr_double("step"));
+  engine_.time = r.attr_double("time");
+  if (r.attr_double("time_step") != dt_)
+    throw SchemaError(cat(path, ": time step ", r.attr_double("time_step"), " s differs from this run's ", dt_, " s"));
+  next_frame_ = static_cast<std::int64_t>(r.attr_double("next_frame"));
+  work_external_ = r.attr_double("work_external");
+  energy0_ = r.attr_double("energy0");
+  budget_ = r.attr_double("energy_budget");
+  max_overlap_ = r.attr_double("max_overlap");
+  auto keys = r.read<std::uint64_t>("history/key");
+  auto offsets = r.read<std::int64_t>("history/offset");
+  auto nodes = r.read<std::uint32_t>("history/node");
+  auto forces = r.read_rows<double, 3>("history/force");
+  auto& hist = engine_.history();
+  hist.clear();
+  for (size_t k = 0; k < keys.size(); ++k) {
+    PairHistory h;
+    h.key = keys[k];
+    for (auto e = offsets[k]; e < offsets[k + 1]; ++e)
+      h.entries.push_back({nodes[e], {forces[e][0], forces[e][1], forces[e][2]}});
+    hist.push_back(std::move(h));
+  }
+  rec_.frame_step = r.read<std::int64_t>("recording/frame_step");
+  rec_.frame_time = r.read<double>("recording/frame_time");
+  auto px = r.read<double>("recording/position"), pq = r.read<double>("recording/orientation");
+  auto pv = r.read<double>("recording/velocity"), pw = r.read<double>("recording/angular_velocity");
+  rec_.frames.assign(rec_.frame_step.size(), {});
+  for (size_t fr = 0; fr < rec_.frames.size(); ++fr) {
+    auto& F = rec_.frames[fr];
+    for (size_t i = 0; i < n; ++i) {
+      const size_t b3 = (fr * n + i) * 3, b4 = (fr * n + i) * 4;
+      F.position.push_back({px[b3], px[b3 + 1], px[b3 + 2]});
+      F.orientation.push_back({pq[b4], pq[b4 + 1], pq[b4 + 2], pq[b4 + 3]});
+      F.velocity.push_back({pv[b3], pv[b3 + 1], pv[b3 + 2]});
+      F.angular_velocity.push_back({pw[b3], pw[b3 + 1], pw[b3 + 2]});
+    }
+  }
+  rec_.observable_step = r.read<std::int64_t>("recording/observable_step");
+  rec_.observable_time = r.read<double>("recording/observable_time");
+  for (size_t k = 0; k < rec_.observable_names.size(); ++k)
+    rec_.observable_values[k] = r.read<double>("recording/observable_" + rec_.observable_names[k]);
+  // The engine's forces, stats and derived state are recomputed in the next step.
+  log::info("restarting from ", path, " at step ", engine_.step_count, " (t = ", engine_.time, " s)");
+}
+
+}  // namespace idem::dem

@@ -1,0 +1,238 @@
+#include "idem/io/vdb.hpp"
+
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Prune.h>
+#include <openvdb/tools/SignedFloodFill.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "idem/core/error.hpp"
+#include "idem/core/strings.hpp"
+#include "idem/io/atomic_output.hpp"
+
+namespace idem::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kDimsKey = "idem_dense_dims";
+constexpr const char* kIdKey = "idem_grain_id";
+
+void initialize_once() {
+  static std::once_flag flag;
+  std::call_once(flag, [] { openvdb::initialize(); });
+}
+
+openvdb::FloatGrid::Ptr to_vdb(const DenseLevelSet& g, double half_width) {
+  const auto [nx, ny, nz] = g.dims;
+  if (nx < 1 || ny < 1 || nz < 1 || g.values.size() != static_cast<size_t>(nx) * ny * nz)
+    throw SchemaError(cat("level set '", g.name, "': ", g.values.size(), " values for ", nx, "x", ny, "x", nz,
+                          " nodes"));
+  if (!(g.spacing > 0)) throw SchemaError(cat("level set '", g.name, "': spacing must be > 0"));
+  const float background = static_cast<float>(half_width * g.spacing);
+  openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(background);
+  openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(g.spacing);
+  xform->postTranslate(openvdb::Vec3d(g.origin[0], g.origin[1], g.origin[2]));
+  grid->setTransform(xform);
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  grid->setName(g.name);
+  grid->insertMeta(kDimsKey, openvdb::Vec3IMetadata(openvdb::Vec3i(nx, ny, nz)));
+  grid->insertMeta(kIdKey, openvdb::Int64Metadata(static_cast<std::int64_t>(g.grain_id)));
+  grid->insertMeta("unit", openvdb::StringMetadata("m"));
+  auto acc = grid->getAccessor();
+  size_t n = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i, ++n) {
+        const float v = g.values[n];
+        if (!std::isfinite(v))
+          throw NumericalError(cat("level set '", g.name, "': value at node (", i, ", ", j, ", ", k, ") is ", v));
+        if (std::abs(v) < background) acc.setValue(openvdb::Coord(i, j, k), v);
+      }
+  // Inactive voxels and tiles take ±background by the sign of their neighbours (inside -).
+  openvdb::tools::signedFloodFill(grid->tree(), /*threaded=*/false);
+  openvdb::tools::pruneLevelSet(grid->tree(), /*threaded=*/false);
+  return grid;
+}
+
+// Turns OpenVDB's exceptions into idem's typed errors.
+template <class F>
+auto guarded(const std::string& path, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const idem::Error&) {
+    throw;
+  } catch (const openvdb::Exception& e) {
+    throw IoError(cat("'", path, "': ", e.what()));
+  } catch (const std::bad_alloc&) {
+    throw;
+  }
+}
+
+openvdb::io::File open_file(const std::string& path) {
+  initialize_once();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError(cat("cannot open '", path, "': no such file"));
+  openvdb::io::File file(path);
+  try {
+    file.open(/*delayLoad=*/false);
+  } catch (const openvdb::Exception& e) {
+    throw IoError(cat("cannot open '", path, "': not an OpenVDB file (", e.what(), ")"));
+  }
+  return file;
+}
+
+DenseLevelSet to_dense(const std::string& path, const openvdb::GridBase::Ptr& base) {
+  auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+  if (!grid)
+    throw SchemaError(cat(path, ": grid '", base->getName(), "' holds ", base->valueType(), ", expected float"));
+  const openvdb::math::Transform& xf = grid->transform();
+  const openvdb::Vec3d o = xf.indexToWorld(openvdb::Vec3d(0, 0, 0));
+  const openvdb::Vec3d ex = xf.indexToWorld(openvdb::Vec3d(1, 0, 0)) - o;
+  const openvdb::Vec3d ey = xf.indexToWorld(openvdb::Vec3d(0, 1, 0)) - o;
+  const openvdb::Vec3d ez = xf.indexToWorld(openvdb::Vec3d(0, 0, 1)) - o;
+  const double h = ex.length();
+  const double tol = 1e-9 * h;
+  if (!xf.isLinear() || !(h > 0) || std::abs(ex[1]) > tol || std::abs(ex[2]) > tol || std::abs(ey[0]) > tol ||
+      std::abs(ey[2]) > tol || std::abs(ez[0]) > tol || std::abs(ez[1]) > tol || std::abs(ey[1] - h) > tol ||
+      std::abs(ez[2] - h) > tol || std::abs(ex[0] - h) > tol)
+    throw SchemaError(cat(path, ": grid '", grid->getName(),
+                          "' has a transform that is not a uniform scale plus a translation"));
+  openvdb::Coord lo(0, 0, 0), dims;
+  auto meta = grid->getMetadata<openvdb::Vec3IMetadata>(kDimsKey);
+  if (meta) {
+    const openvdb::Vec3i d = meta->value();
+    dims = openvdb::Coord(d[0], d[1], d[2]);
+  } else {
+    openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
+    if (box.empty()) throw SchemaError(cat(path, ": grid '", grid->getName(), "' has no active voxels"));
+    box.expand(1);
+    lo = box.min();
+    dims = box.dim();
+  }
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
+    throw SchemaError(cat(path, ": grid '", grid->getName(), "' has an empty box"));
+  DenseLevelSet out;
+  out.name = grid->getName();
+  out.spacing = h;
+  const openvdb::Vec3d wo = xf.indexToWorld(lo);
+  out.origin = {wo[0], wo[1], wo[2]};
+  out.dims = {dims[0], dims[1], dims[2]};
+  out.band = std::abs(grid->background());
+  if (auto id = grid->getMetadata<openvdb::Int64Metadata>(kIdKey)) out.grain_id = static_cast<std::uint32_t>(id->value());
+  out.values.resize(static_cast<size_t>(dims[0]) * dims[1] * dims[2]);
+  auto acc = grid->getConstAccessor();
+  size_t n = 0;
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i) out.values[n++] = acc.getValue(lo.offsetBy(i, j, k));
+  return out;
+}
+
+}  // namespace
+
+std::string level_set_name(std::uint32_t grain_id) { return cat("grain_", grain_id); }
+
+struct LevelSetWriter::Impl {
+  double half_width = 3;
+  std::vector<openvdb::GridBase::Ptr> grids;
+  std::map<std::string, std::string> metadata;
+  std::unique_ptr<AtomicOutput> output;
+  bool written = false;
+};
+
+LevelSetWriter::LevelSetWriter(std::string path, double half_width, std::size_t slots)
+    : path_(std::move(path)), impl_(std::make_unique<Impl>()) {
+  if (!(half_width > 0)) throw IoError(cat("'", path_, "': narrow-band half-width must be > 0, got ", half_width));
+  initialize_once();
+  impl_->half_width = half_width;
+  impl_->grids.resize(slots);
+}
+
+LevelSetWriter::~LevelSetWriter() = default;
+
+void LevelSetWriter::set(std::size_t slot, const DenseLevelSet& grid) {
+  if (slot >= impl_->grids.size())
+    throw Error(ExitCode::kNumerical, cat("internal error: level-set slot ", slot, " of ", impl_->grids.size()));
+  impl_->grids[slot] = guarded(path_, [&] { return to_vdb(grid, impl_->half_width); });
+}
+
+void LevelSetWriter::set_metadata(const std::string& key, const std::string& value) { impl_->metadata[key] = value; }
+
+void LevelSetWriter::write() {
+  impl_->output = std::make_unique<AtomicOutput>(path_);
+  const std::string temp = impl_->output->temp_path().string();
+  guarded(path_, [&] {
+    openvdb::GridPtrVec grids;
+    for (const auto& g : impl_->grids)
+      if (g) grids.push_back(g);
+    openvdb::MetaMap meta;
+    for (const auto& [k, v] : impl_->metadata) meta.insertMeta(k, openvdb::StringMetadata(v));
+    openvdb::io::File file(temp);
+    std::uint32_t compression = openvdb::io::COMPRESS_ACTIVE_MASK;
+    compression |= openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
+                                                                 : openvdb::io::COMPRESS_ZIP;
+    file.setCompression(compression);
+    file.write(grids, meta);
+    file.close();
+    return 0;
+  });
+  std::error_code ec;
+  if (!fs::exists(temp, ec) || fs::file_size(temp, ec) == 0)
+    throw IoError(cat("cannot write '", path_, "' (disk full or folder not writable?)"));
+  impl_->written = true;
+}
+
+void LevelSetWriter::commit() {
+  if (!impl_->written) write();
+  impl_->output->commit();
+}
+
+void write_level_sets(const std::string& path, const std::vector<DenseLevelSet>& grids, double half_width) {
+  LevelSetWriter w(path, half_width, grids.size());
+  for (size_t i = 0; i < grids.size(); ++i) w.set(i, grids[i]);
+  w.write();
+  w.commit();
+}
+
+std::vector<std::string> level_set_names(const std::string& path) {
+  return guarded(path, [&] {
+    openvdb::io::File file = open_file(path);
+    std::vector<std::string> names;
+    for (auto it = file.beginName(); it != file.endName(); ++it) names.push_back(it.gridName());
+    file.close();
+    return names;
+  });
+}
+
+DenseLevelSet read_level_set(const std::string& path, const std::string& name) {
+  return guarded(path, [&] {
+    openvdb::io::File file = open_file(path);
+    if (!file.hasGrid(name)) {
+      std::vector<std::string> names;
+      for (auto it = file.beginName(); it != file.endName(); ++it) names.push_back(it.gridName());
+      throw SchemaError(cat(path, ": no grid named '", name, "'", did_you_mean(name, names)));
+    }
+    DenseLevelSet out = to_dense(path, file.readGrid(name));
+    file.close();
+    return out;
+  });
+}
+
+std::vector<DenseLevelSet> read_level_sets(const std::string& path) {
+  return guarded(path, [&] {
+    openvdb::io::File file = open_file(path);
+    std::vector<DenseLevelSet> out;
+    openvdb::GridPtrVecPtr grids = file.getGrids();
+    for (const auto& g : *grids) out.push_back(to_dense(path, g));
+    file.close();
+    return out;
+  });
+}
+
+}  // namespace idem::io

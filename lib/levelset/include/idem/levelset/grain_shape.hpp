@@ -1,0 +1,99 @@
+// A grain's shape for the DEM, from a binary mask (paper §2.1): the whole edt-build pipeline for
+// one grain, also used in-process for the DEM's scene primitives (sphere, ellipsoid, box).
+//
+//  1. pad the mask with background so that the band and the smoothing kernel fit;
+//  2. exact signed EDT, negative inside, in metres (idem/image/edt.hpp: zero level half a voxel
+//     beyond the inside voxel centres; anisotropic voxels);
+//  3. Gaussian smoothing of φ, σ = `smoothing` voxels (smoothing.hpp);
+//  4. mass properties on that voxel grid (mass_properties.hpp), principal frame (sorted so that
+//     body x is the longest axis, right-handed);
+//  5. φ resampled by trilinear interpolation onto an axis-aligned grid in the body frame
+//     (isotropic spacing = the smallest voxel edge, covering φ < (band + 1) spacings);
+//  6. volume preservation (default): φ is shifted by a constant so that the level set encloses
+//     the mask's volume (voxel count × voxel volume). Smoothing moves the surface of a convex part
+//     inwards by about σ²κ/2 per principal curvature (−3σ²/R² in the volume of a sphere of
+//     radius R: −2.5 % for a 22-voxel grain at σ = 1 voxel); the shift gives that mass back
+//     without undoing the smoothing of the shape;
+//  7. mass properties again, on the body grid: volume, inertia and the centre of mass, whose
+//     small residual offset is folded into the grid origin (so the body origin is the centre of
+//     mass of the stored level set) and into the lab centroid;
+//  8. surface nodes (nodes.hpp) and morphology (morphology.hpp).
+//
+// Frames: the mask's voxel (z, y, x) is centred at ((x+½)dx, (y+½)dy, (z+½)dz) (+ mask_origin);
+// `centroid` and `orientation` place the body frame there: x_mask = centroid + R x_body.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "idem/core/array3.hpp"
+#include "idem/levelset/grid.hpp"
+#include "idem/levelset/morphology.hpp"
+#include "idem/levelset/nodes.hpp"
+
+namespace idem::levelset {
+
+struct ShapeOptions {
+  double smoothing = 1.0;        // Gaussian σ of φ, in voxels (of the smallest voxel edge); 0: none
+  double node_spacing = 0.1;     // surface node spacing, fraction of the equivalent diameter
+  double node_spacing_length = 0;  // m; when > 0 it overrides node_spacing
+  double heaviside_width = 1.5;  // ε of the smoothed Heaviside, in grid spacings
+  bool second_order_mass = true;  // subtract the O(ε²) smearing bias (mass_properties.hpp)
+  bool preserve_volume = true;   // shift φ so that it encloses the mask's volume (step 6)
+  double target_volume = 0;      // m³, the volume to preserve; 0: the mask's (voxel count × voxel volume)
+  double band = 3.0;             // narrow-band half-width, grid spacings (grid margin, VDB band)
+  // Roundness: curvatures are measured on φ smoothed to σc = curvature_scale · r_in (at least
+  // 1.5 voxels), a fixed fraction of the grain, so that the voxel staircase averages out the same
+  // way at any resolution (morphology.hpp).
+  double curvature_scale = 0.25;
+  std::uint64_t seed = 0;        // node sampling seed
+  NodeOptions nodes;
+  // ConfigError naming the field and its range unless every value is usable.
+  void check() const;
+};
+
+struct GrainShape {
+  Grid phi;                      // body frame, origin at the centre of mass, m; φ < 0 inside
+  SurfaceNodes nodes;            // body frame
+  double volume = 0;             // m³
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();           // m, mask (lab) frame
+  Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();  // m⁵ per unit density, body x, y, z (ascending)
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body -> lab
+  Eigen::Vector3d axes = Eigen::Vector3d::Zero();               // m, equivalent-ellipsoid semi-axes a ≥ b ≥ c
+  double equivalent_diameter = 0;  // m, (6V/π)^(1/3)
+  double node_spacing = 0;         // m, the spacing the nodes were placed for
+  double mask_volume = 0;          // m³, voxel count × voxel volume
+  double residual_product_of_inertia = 0;  // max |I_ij| (i ≠ j) / trace I on the body grid (≈ 0)
+  Morphology morphology;
+};
+
+// Builds the shape of the grain marked non-zero in `mask` ([z][y][x], voxels of spacing_zyx m).
+// `mask_origin` (m, x y z) shifts the mask frame (edt-build passes the crop's corner). The mask
+// may touch its border (it is padded here). NumericalError if it is empty or the pipeline fails.
+GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double, 3>& spacing_zyx,
+                       const ShapeOptions& options = {}, const Eigen::Vector3d& mask_origin = Eigen::Vector3d::Zero());
+
+// Scene primitives, rasterised at `voxels_per_diameter` voxels across the equivalent diameter
+// (the sphere's diameter; (6V/π)^(1/3) for the others) and run through build_shape. A voxel is
+// inside when its centre is. The level set is made to enclose the primitive's exact volume
+// (target_volume), not that of its raster, so a DEM sphere has the mass of a sphere. `node_spacing` (m) > 0 overrides options.node_spacing. The raster
+// is centred on the primitive, so `centroid` is ≈ 0 and the body axes follow the primitive's
+// axes sorted longest first: for semi-axes or half-extents given longest first along x, y, z,
+// `orientation` is ≈ the identity (up to the sign of two axes).
+GrainShape make_sphere(double radius, double voxels_per_diameter = 20, double node_spacing = 0,
+                       ShapeOptions options = {});
+GrainShape make_ellipsoid(const Eigen::Vector3d& semi_axes, double voxels_per_diameter = 20,
+                          double node_spacing = 0, ShapeOptions options = {});
+GrainShape make_box(const Eigen::Vector3d& half_extents, double voxels_per_diameter = 20, double node_spacing = 0,
+                    ShapeOptions options = {});
+
+// An ellipsoid turned by `rotation` (body axes -> lab) before rasterising: for tests of the
+// principal frame. Voxel size `voxel` (m).
+Array3<std::uint8_t> rasterize_ellipsoid(const Eigen::Vector3d& semi_axes, const Eigen::Matrix3d& rotation,
+                                         double voxel, const Eigen::Vector3d& centre_offset = Eigen::Vector3d::Zero());
+
+}  // namespace idem::levelset

@@ -1,0 +1,233 @@
+#include "idem/levelset/edt_build.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <unordered_map>
+
+#include "idem/core/error.hpp"
+#include "idem/core/log.hpp"
+#include "idem/core/progress.hpp"
+#include "idem/core/random.hpp"
+#include "idem/core/strings.hpp"
+#include "idem/core/timer.hpp"
+#include "idem/io/grains_file.hpp"
+#include "idem/io/labels_file.hpp"
+#include "idem/io/tool.hpp"
+#include "idem/io/vdb.hpp"
+#include "idem/levelset/grain_io.hpp"
+
+namespace idem::levelset {
+
+using config::Range;
+
+void EdtBuildOptions::read(config::Section& root) {
+  config::Section s = root.section("edt_build", "grain labels to level sets, nodes and mass properties");
+  s.read("smoothing", smoothing, {"voxels", Range::closed(0, 5), "Gaussian sigma of the signed distance"});
+  s.read("node_spacing", node_spacing, {"d", Range::open_closed(0, 1), "surface node spacing, fraction of the equivalent diameter"});
+  s.read("heaviside_width", heaviside_width, {"voxels", Range::closed(0.5, 4), "half-width epsilon of the smoothed Heaviside"});
+  s.read("second_order_mass", second_order_mass, {"", Range::any(), "remove the O(epsilon^2) bias of the Heaviside integrals"});
+  s.read("preserve_volume", preserve_volume, {"", Range::any(), "shift phi so that each grain keeps its voxel volume"});
+  s.read("narrow_band", narrow_band, {"voxels", Range::closed(1, 20), "half-width of the band stored in grains.vdb"});
+  s.read("min_voxels", min_voxels, {"voxels", Range::closed(8, 1e12), "smaller grains are skipped with a warning"});
+  s.read("samples_per_node", samples_per_node, {"", Range::closed(8, 1000), "dense surface samples per node"});
+  s.read("relax_iterations", relax_iterations, {"", Range::closed(0, 100), "node repulsion sweeps"});
+  s.read("curvature_scale", curvature_scale,
+         {"r_in", Range::closed(0, 1), "smoothing under which roundness curvatures are measured, fraction of the inscribed radius"});
+  s.read("seed", seed, {"", Range::at_least(0), "node sampling seed, mixed with each grain id"});
+}
+
+ShapeOptions EdtBuildOptions::shape_options(std::uint32_t id) const {
+  ShapeOptions o;
+  o.smoothing = smoothing;
+  o.node_spacing = node_spacing;
+  o.heaviside_width = heaviside_width;
+  o.second_order_mass = second_order_mass;
+  o.preserve_volume = preserve_volume;
+  o.band = narrow_band;
+  o.nodes.samples_per_node = samples_per_node;
+  o.nodes.relax_iterations = relax_iterations;
+  o.curvature_scale = curvature_scale;
+  o.seed = hash64(static_cast<std::uint64_t>(seed), id);
+  return o;
+}
+
+namespace {
+
+struct Box {
+  long lo[3] = {-1, -1, -1}, hi[3] = {-1, -1, -1};  // z, y, x (inclusive)
+  std::uint64_t count = 0;
+};
+
+std::string list_ids(const std::vector<std::uint32_t>& ids, size_t max = 12) {
+  std::string s;
+  for (size_t i = 0; i < ids.size() && i < max; ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
+  if (ids.size() > max) s += cat(", ... (", ids.size() - max, " more)");
+  return s;
+}
+
+}  // namespace
+
+EdtBuildReport edt_build(const EdtBuildOptions& opt, const std::string& labels_path, const std::string& grains_path,
+                         const h5::FileInfo& info) {
+  EdtBuildReport report;
+  io::LabelVolume v = io::read_labels(labels_path);
+  const auto shape = v.labels.shape();
+  report.label_voxels = v.labels.size();
+  if (v.ids.empty() || v.labels.empty())
+    throw SchemaError(cat(labels_path, ": holds no grains (/grains/id is empty); nothing to build"));
+
+  // One pass over the volume: each grain's bounding box and voxel count.
+  std::unordered_map<std::uint32_t, size_t> row_of;
+  row_of.reserve(v.ids.size() * 2);
+  for (size_t r = 0; r < v.ids.size(); ++r)
+    if (!row_of.emplace(v.ids[r], r).second) throw SchemaError(cat(labels_path, ": grain id ", v.ids[r], " is listed twice"));
+  std::vector<Box> box(v.ids.size());
+  {
+    std::uint32_t last = 0;
+    size_t last_row = 0;
+    for (size_t z = 0; z < shape[0]; ++z)
+      for (size_t y = 0; y < shape[1]; ++y) {
+        const std::uint32_t* row = v.labels.data() + v.labels.index(z, y, 0);
+        for (size_t x = 0; x < shape[2]; ++x) {
+          const std::uint32_t l = row[x];
+          if (!l) continue;
+          if (l != last) {
+            auto it = row_of.find(l);
+            if (it == row_of.end())
+              throw SchemaError(cat(labels_path, ": label ", l, " at voxel (z ", z, ", y ", y, ", x ", x,
+                                    ") is not in /grains/id"));
+            last = l;
+            last_row = it->second;
+          }
+          Box& b = box[last_row];
+          const long c[3] = {static_cast<long>(z), static_cast<long>(y), static_cast<long>(x)};
+          if (b.count++ == 0)
+            for (int a = 0; a < 3; ++a) b.lo[a] = b.hi[a] = c[a];
+          for (int a = 0; a < 3; ++a) {
+            b.lo[a] = std::min(b.lo[a], c[a]);
+            b.hi[a] = std::max(b.hi[a], c[a]);
+          }
+        }
+      }
+  }
+  std::vector<size_t> todo;
+  std::vector<std::uint32_t> skipped, absent;
+  for (size_t r = 0; r < v.ids.size(); ++r) {
+    if (box[r].count != v.voxel_counts[r] && box[r].count != 0)
+      throw SchemaError(cat(labels_path, ": /grains/voxel_count says grain ", v.ids[r], " has ", v.voxel_counts[r],
+                            " voxels but /labels holds ", box[r].count));
+    if (box[r].count == 0)
+      absent.push_back(v.ids[r]);
+    else if (box[r].count < static_cast<std::uint64_t>(opt.min_voxels))
+      skipped.push_back(v.ids[r]);
+    else
+      todo.push_back(r);
+  }
+  if (!absent.empty())
+    log::warn("grains listed in /grains/id but absent from /labels, skipped: ", list_ids(absent));
+  if (!skipped.empty())
+    log::warn(skipped.size(), " grain", skipped.size() == 1 ? "" : "s", " with fewer than ", opt.min_voxels,
+              " voxels skipped (edt_build.min_voxels): ", list_ids(skipped));
+  report.skipped = skipped.size() + absent.size();
+  if (todo.empty())
+    throw SchemaError(cat(labels_path, ": no grain has at least ", opt.min_voxels,
+                          " voxels (edt_build.min_voxels); nothing to build"));
+
+  const std::array<double, 3> spacing = v.voxel_size_zyx;
+  const std::string vdb_path = io::level_set_path(grains_path);
+  if (vdb_path == grains_path)
+    throw UsageError(cat("output '", grains_path, "' must not end in .vdb (the level sets go to a .vdb beside it)"));
+  // Fail now, not after the build, when an output name is taken by a folder.
+  for (const std::string& p : {grains_path, vdb_path}) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(p, ec)) throw IoError(cat("cannot write '", p, "': it is a folder"));
+  }
+  io::LevelSetWriter writer(vdb_path, opt.narrow_band, todo.size());
+  std::vector<GrainShape> shapes(todo.size());
+  std::vector<std::uint8_t> edge(todo.size());
+  Timer timer;
+  Progress progress("edt-build", static_cast<std::int64_t>(todo.size()), "grains");
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t t = range.begin(); t < range.end(); ++t) {
+      const size_t r = todo[t];
+      const std::uint32_t id = v.ids[r];
+      const Box& b = box[r];
+      Array3<std::uint8_t> mask(b.hi[0] - b.lo[0] + 1, b.hi[1] - b.lo[1] + 1, b.hi[2] - b.lo[2] + 1, 0);
+      for (long z = b.lo[0]; z <= b.hi[0]; ++z)
+        for (long y = b.lo[1]; y <= b.hi[1]; ++y) {
+          const std::uint32_t* row = v.labels.data() + v.labels.index(z, y, 0);
+          std::uint8_t* out = mask.data() + mask.index(z - b.lo[0], y - b.lo[1], 0);
+          for (long x = b.lo[2]; x <= b.hi[2]; ++x) out[x - b.lo[2]] = row[x] == id;
+        }
+      edge[t] = b.lo[0] == 0 || b.lo[1] == 0 || b.lo[2] == 0 || b.hi[0] + 1 == static_cast<long>(shape[0]) ||
+                b.hi[1] + 1 == static_cast<long>(shape[1]) || b.hi[2] + 1 == static_cast<long>(shape[2]);
+      const Eigen::Vector3d origin(b.lo[2] * spacing[2], b.lo[1] * spacing[1], b.lo[0] * spacing[0]);
+      try {
+        shapes[t] = build_shape(mask, spacing, opt.shape_options(id), origin);
+      } catch (const NumericalError& e) {
+        throw NumericalError(cat("grain ", id, " (", b.count, " voxels): ", e.what()));
+      }
+      writer.set(t, to_dense(shapes[t].phi, id));
+      shapes[t].phi = Grid();  // the dense level set now lives in the writer, as a narrow band
+      progress.advance();
+    }
+  });
+  progress.finish();
+  report.seconds = timer.seconds();
+
+  io::GrainTable table;
+  for (size_t t = 0; t < todo.size(); ++t) {
+    const GrainShape& s = shapes[t];
+    const size_t r = todo[t];
+    append_row(table, s, v.ids[r]);
+    table.voxel_count.push_back(box[r].count);
+    table.touches_edge.push_back(edge[t]);
+    report.grain_voxels += box[r].count;
+    report.mean_sphericity_krumbein += s.morphology.sphericity_krumbein / todo.size();
+    report.mean_sphericity_wadell += s.morphology.sphericity_wadell / todo.size();
+    report.mean_roundness_wadell += s.morphology.roundness_wadell / todo.size();
+  }
+  report.grains = todo.size();
+  report.nodes = table.node_position.size();
+
+  // Write both under temporary names, then rename both.
+  h5::File file = io::create_grains_file(grains_path, table, info);
+  h5::Group& root = file.root();
+  root.set_attr("voxel_size_zyx", std::vector<double>(spacing.begin(), spacing.end()));
+  root.set_attr("mean_sphericity_krumbein", report.mean_sphericity_krumbein);
+  root.set_attr("mean_sphericity_wadell", report.mean_sphericity_wadell);
+  root.set_attr("mean_roundness_wadell", report.mean_roundness_wadell);
+  root.set_attr("skipped_grains", static_cast<long>(report.skipped));
+  root.set_attr("narrow_band", opt.narrow_band * std::min({spacing[0], spacing[1], spacing[2]}));
+  writer.set_metadata("creator", info.creator);
+  writer.set_metadata("grains_h5", std::filesystem::path(grains_path).filename().string());
+  writer.set_metadata("description", "level sets of idem/grains: one FloatGrid per grain (grain_<id>), phi in m, "
+                                     "negative inside, world space = the grain's body frame");
+  writer.write();
+  writer.commit();
+  try {
+    file.commit();
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(vdb_path, ec);  // never leave one of the pair alone
+    throw;
+  }
+  return report;
+}
+
+EdtBuildReport run_edt_build(const EdtBuildOptions& options, io::Context& ctx) {
+  const std::string in = ctx.inputs().at(0);
+  const std::string out = ctx.output();
+  const EdtBuildReport r = edt_build(options, in, out, ctx.file_info("", ""));
+  log::info("wrote ", out, " and ", io::level_set_path(out), ": ", r.grains, " grains, ", r.nodes, " surface nodes",
+            r.skipped ? cat(", ", r.skipped, " skipped") : std::string(), "; mean sphericity Krumbein ",
+            r.mean_sphericity_krumbein, ", Wadell ", r.mean_sphericity_wadell, ", mean roundness ",
+            r.mean_roundness_wadell);
+  log::info("built in ", r.seconds, " s: ", r.grains / r.seconds, " grains/s, ", r.label_voxels / r.seconds / 1e6,
+            " M label voxels/s, ", r.grain_voxels / r.seconds / 1e6, " M grain voxels/s");
+  return r;
+}
+
+}  // namespace idem::levelset

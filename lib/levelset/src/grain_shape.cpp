@@ -1,0 +1,291 @@
+#include "idem/levelset/grain_shape.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "idem/core/check.hpp"
+#include "idem/core/error.hpp"
+#include "idem/core/strings.hpp"
+#include "idem/image/edt.hpp"
+#include "idem/levelset/field.hpp"
+#include "idem/levelset/mass_properties.hpp"
+#include "idem/levelset/smoothing.hpp"
+#include "idem/levelset/surface.hpp"
+
+namespace idem::levelset {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+void require(bool ok, const char* field, double value, const char* range) {
+  if (!ok) throw ConfigError(cat("shape option ", field, " = ", value, " is out of range (allowed: ", range, ")"));
+}
+
+// Calls fn(i, j, k, value) for every node of a field.
+template <class F>
+void for_each_node(const SampledField& f, F&& fn) {
+  for (int k = 0; k < f.dims[2]; ++k)
+    for (int j = 0; j < f.dims[1]; ++j)
+      for (int i = 0; i < f.dims[0]; ++i) fn(i, j, k, f.at(i, j, k));
+}
+
+}  // namespace
+
+void ShapeOptions::check() const {
+  require(smoothing >= 0 && smoothing <= 5, "smoothing", smoothing, "[0, 5] voxels");
+  require(node_spacing > 0 && node_spacing <= 1, "node_spacing", node_spacing, "(0, 1] diameters");
+  require(target_volume >= 0, "target_volume", target_volume, ">= 0 m^3");
+  require(node_spacing_length >= 0, "node_spacing_length", node_spacing_length, ">= 0 m");
+  require(heaviside_width >= 0.5 && heaviside_width <= 4, "heaviside_width", heaviside_width, "[0.5, 4] spacings");
+  require(band >= 1 && band <= 20, "band", band, "[1, 20] spacings");
+  require(curvature_scale >= 0 && curvature_scale <= 1, "curvature_scale", curvature_scale,
+          "[0, 1] inscribed radii");
+  require(nodes.samples_per_node >= 8 && nodes.samples_per_node <= 1000, "samples_per_node", nodes.samples_per_node,
+          "[8, 1000]");
+  require(nodes.relax_iterations >= 0 && nodes.relax_iterations <= 100, "relax_iterations", nodes.relax_iterations,
+          "[0, 100]");
+  require(nodes.newton_steps >= 1 && nodes.newton_steps <= 50, "newton_steps", nodes.newton_steps, "[1, 50]");
+}
+
+GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s, const ShapeOptions& opt,
+                       const Eigen::Vector3d& mask_origin) {
+  opt.check();
+  if (!(s[0] > 0 && s[1] > 0 && s[2] > 0))
+    throw SchemaError(cat("voxel size must be > 0 along z, y, x; got ", s[0], ", ", s[1], ", ", s[2]));
+  // 1. Bounding box and padding.
+  long lo[3] = {std::numeric_limits<long>::max(), std::numeric_limits<long>::max(), std::numeric_limits<long>::max()};
+  long hi[3] = {-1, -1, -1};
+  std::uint64_t count = 0;
+  for (size_t z = 0; z < mask.nz(); ++z)
+    for (size_t y = 0; y < mask.ny(); ++y) {
+      const std::uint8_t* row = mask.data() + mask.index(z, y, 0);
+      for (size_t x = 0; x < mask.nx(); ++x)
+        if (row[x]) {
+          ++count;
+          const long c[3] = {static_cast<long>(z), static_cast<long>(y), static_cast<long>(x)};
+          for (int a = 0; a < 3; ++a) {
+            lo[a] = std::min(lo[a], c[a]);
+            hi[a] = std::max(hi[a], c[a]);
+          }
+        }
+    }
+  if (count == 0) throw NumericalError("build_shape: the mask is empty");
+  const double hmin = std::min({s[0], s[1], s[2]}), hmax = std::max({s[0], s[1], s[2]});
+  const double sigma = opt.smoothing * hmin;
+  // The curvature scale is a fraction of the inscribed radius, which is at most half the
+  // smallest extent: pad so that its kernel stays (to 3σ) inside the crop as well.
+  double half_extent = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) half_extent = std::min(half_extent, 0.5 * (hi[a] - lo[a] + 1) * s[a]);
+  const double min_curvature_sigma = 1.5 * hmin;
+  const double max_curvature_sigma = std::max(min_curvature_sigma, opt.curvature_scale * half_extent);
+  const std::array<int, 3> pad =
+      smoothing_padding(s, std::max(sigma, 0.75 * max_curvature_sigma), (opt.band + 2) * hmin);
+  const size_t n[3] = {static_cast<size_t>(hi[0] - lo[0] + 1 + 2 * pad[0]),
+                       static_cast<size_t>(hi[1] - lo[1] + 1 + 2 * pad[1]),
+                       static_cast<size_t>(hi[2] - lo[2] + 1 + 2 * pad[2])};
+  Array3<std::uint8_t> crop(n[0], n[1], n[2], 0);
+  for (long z = lo[0]; z <= hi[0]; ++z)
+    for (long y = lo[1]; y <= hi[1]; ++y)
+      for (long x = lo[2]; x <= hi[2]; ++x)
+        crop(z - lo[0] + pad[0], y - lo[1] + pad[1], x - lo[2] + pad[2]) = mask(z, y, x) ? 1 : 0;
+  const Eigen::Vector3d crop_origin =
+      mask_origin + Eigen::Vector3d((lo[2] - pad[2] + 0.5) * s[2], (lo[1] - pad[1] + 0.5) * s[1],
+                                    (lo[0] - pad[0] + 0.5) * s[0]);
+  GrainShape out;
+  out.mask_volume = static_cast<double>(count) * s[0] * s[1] * s[2];
+  const double target = opt.target_volume > 0 ? opt.target_volume : out.mask_volume;
+
+  // 2-3. Signed distance, smoothed.
+  Array3<float> phi = image::signed_distance(crop, s);
+  gaussian_smooth(phi, s, sigma);
+  const SampledField lab = field_of(phi, s, crop_origin);
+
+  // 4. Principal frame from the lab grid.
+  const double eps_lab = opt.heaviside_width * hmax;
+  MassProperties mp0 = mass_properties(lab, eps_lab, opt.second_order_mass);
+  if (!(mp0.volume > 0.05 * out.mask_volume)) {
+    if (!opt.preserve_volume)
+      throw NumericalError(cat("build_shape: the grain (", count, " voxels) all but vanishes after smoothing with sigma ",
+                               opt.smoothing, " voxels; use less smoothing"));
+    const double c = volume_preserving_shift(lab, eps_lab, target, 4 * sigma + 4 * hmax, opt.second_order_mass);
+    mp0 = mass_properties(lab, eps_lab, opt.second_order_mass, c);
+  }
+  const PrincipalFrame pf = principal_frame(mp0.inertia);
+  const Eigen::Matrix3d R = pf.rotation;
+  const Eigen::Vector3d c0 = mp0.centroid;
+
+  // 5. Body grid covering φ < (band + 1) spacings, φ resampled trilinearly.
+  const double h = hmin;
+  const double reach = (opt.band + 1) * h;
+  Eigen::Vector3d bmin = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d bmax = -bmin;
+  for_each_node(lab, [&](int i, int j, int k, float v) {
+    if (v >= reach) return;
+    const Eigen::Vector3d xb = R.transpose() * (lab.node(i, j, k) - c0);
+    bmin = bmin.cwiseMin(xb);
+    bmax = bmax.cwiseMax(xb);
+  });
+  if (!(bmin.x() <= bmax.x())) throw NumericalError("build_shape: no level-set values near the surface");
+  Eigen::Vector3d origin;
+  std::array<int, 3> dims;
+  for (int a = 0; a < 3; ++a) {
+    const double first = std::floor(bmin[a] / h) - 1;
+    origin[a] = first * h;
+    dims[a] = std::max(2, static_cast<int>(std::ceil(bmax[a] / h) + 1 - first) + 1);
+  }
+  std::vector<float> values(static_cast<size_t>(dims[0]) * dims[1] * dims[2]);
+  {
+    size_t m = 0;
+    for (int k = 0; k < dims[2]; ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i, ++m) {
+          const Eigen::Vector3d xb = origin + h * Eigen::Vector3d(i, j, k);
+          values[m] = static_cast<float>(trilinear(lab, c0 + R * xb));
+        }
+  }
+
+  // 6. Volume preservation on the body grid.
+  const double eps = opt.heaviside_width * h;
+  {
+    Grid tmp(origin, h, dims, std::move(values));
+    if (opt.preserve_volume) {
+      const double c = volume_preserving_shift(field_of(tmp), eps, target, 4 * sigma + 4 * h,
+                                               opt.second_order_mass);
+      for (float& v : tmp.values()) v = static_cast<float>(v + c);
+    }
+    values = std::move(tmp.values());
+  }
+  // 7. Mass properties on the body grid; the residual centre offset goes into the origin.
+  Grid body0(origin, h, dims, std::move(values));
+  const MassProperties mp = mass_properties(field_of(body0), eps, opt.second_order_mass);
+  if (!(mp.volume > 0)) throw NumericalError("build_shape: the level set encloses no volume");
+  out.phi = Grid(origin - mp.centroid, h, dims, std::move(body0.values()));
+  out.volume = mp.volume;
+  out.centroid = c0 + R * mp.centroid;
+  out.principal_inertia = mp.inertia.diagonal();
+  double off = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (a != b) off = std::max(off, std::abs(mp.inertia(a, b)));
+  out.residual_product_of_inertia = off / mp.inertia.trace();
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;
+  out.orientation = q;
+  out.axes = equivalent_ellipsoid(out.principal_inertia, out.volume);
+  out.equivalent_diameter = std::cbrt(6 * out.volume / kPi);
+  check_finite(out.volume, "volume", "build_shape");
+  check_finite(out.principal_inertia.sum(), "inertia", "build_shape");
+
+  // 8. Nodes and morphology.
+  out.node_spacing = opt.node_spacing_length > 0 ? opt.node_spacing_length : opt.node_spacing * out.equivalent_diameter;
+  const SampledField bf = field_of(out.phi);
+  const std::vector<Triangle> tris = zero_level_triangles(bf);
+  const double area = total_area(tris);
+  if (!(area > 0)) throw NumericalError("build_shape: the level set has no zero surface");
+  const size_t nodes = node_count_for_spacing(area, out.node_spacing);
+  const std::vector<Eigen::Vector3d> samples =
+      sample_surface(out.phi, tris, nodes * static_cast<size_t>(opt.nodes.samples_per_node), opt.seed, opt.nodes);
+  if (samples.size() < nodes) throw NumericalError("build_shape: too few surface samples converged onto phi = 0");
+  out.nodes = place_nodes(out.phi, samples, nodes, tris, opt.nodes);
+  Morphology& mo = out.morphology;
+  mo.surface_area = area;
+  mo.sphericity_krumbein = krumbein_sphericity(out.axes);
+  mo.sphericity_wadell = wadell_sphericity(out.volume, area);
+  mo.inscribed_radius = inscribed_radius(out.phi, samples, &mo.inscribed_centre);
+  // Curvatures on the scan's own grid (the lab field), at the samples placed there.
+  std::vector<Eigen::Vector3d> lab_points(samples.size());
+  const Eigen::Matrix3d Rf = out.orientation.toRotationMatrix();
+  for (size_t p = 0; p < samples.size(); ++p) lab_points[p] = out.centroid + Rf * samples[p];
+  std::vector<double> kappa1;
+  const double sigma_c =
+      std::min(max_curvature_sigma, std::max(min_curvature_sigma, opt.curvature_scale * mo.inscribed_radius));
+  if (sigma_c > sigma) {
+    // Gaussians compose: smoothing σ then sqrt(σc² − σ²) is smoothing σc.
+    Array3<float> coarse = phi;
+    gaussian_smooth(coarse, s, std::sqrt(sigma_c * sigma_c - sigma * sigma));
+    kappa1 = max_curvatures(field_of(coarse, s, crop_origin), lab_points);
+  } else {
+    kappa1 = max_curvatures(lab, lab_points);
+  }
+  const double link = 2 * std::sqrt(area / static_cast<double>(samples.size()));
+  const Roundness r = wadell_roundness(samples, kappa1, link, mo.inscribed_radius);
+  mo.roundness_wadell = r.value;
+  mo.corner_count = r.corners;
+  return out;
+}
+
+namespace {
+
+// A raster of n voxels of size h along each axis around the origin; inside(x) decides each voxel
+// from its centre. Returns the mask and sets `origin` so that the raster is centred on 0.
+template <class Inside>
+Array3<std::uint8_t> rasterize(const Eigen::Vector3d& half_size, double h, const Eigen::Vector3d& offset,
+                               Inside&& inside, Eigen::Vector3d& mask_origin) {
+  int n[3];
+  for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::ceil(2 * half_size[a] / h)) + 2;
+  Array3<std::uint8_t> m(n[2], n[1], n[0], 0);
+  const Eigen::Vector3d centre(0.5 * n[0] * h, 0.5 * n[1] * h, 0.5 * n[2] * h);
+  for (int z = 0; z < n[2]; ++z)
+    for (int y = 0; y < n[1]; ++y)
+      for (int x = 0; x < n[0]; ++x) {
+        const Eigen::Vector3d p = Eigen::Vector3d((x + 0.5) * h, (y + 0.5) * h, (z + 0.5) * h) - centre - offset;
+        m(z, y, x) = inside(p) ? 1 : 0;
+      }
+  mask_origin = -centre;
+  return m;
+}
+
+GrainShape make_primitive(double d_eq, double volume, double vpd, double node_spacing, ShapeOptions options,
+                          const Eigen::Vector3d& half_size, const std::function<bool(const Eigen::Vector3d&)>& inside,
+                          const char* what) {
+  if (!(vpd >= 4 && vpd <= 1000))
+    throw ConfigError(cat(what, ": voxels_per_diameter = ", vpd, " is out of range (allowed: [4, 1000])"));
+  if (!(d_eq > 0)) throw ConfigError(cat(what, ": size must be > 0"));
+  if (node_spacing > 0) options.node_spacing_length = node_spacing;
+  options.target_volume = volume;
+  const double h = d_eq / vpd;
+  Eigen::Vector3d mask_origin;
+  const Array3<std::uint8_t> m = rasterize(half_size, h, Eigen::Vector3d::Zero(), inside, mask_origin);
+  return build_shape(m, {h, h, h}, options, mask_origin);
+}
+
+}  // namespace
+
+GrainShape make_sphere(double radius, double vpd, double node_spacing, ShapeOptions options) {
+  if (!(radius > 0)) throw ConfigError(cat("sphere: radius must be > 0, got ", radius));
+  const double r2 = radius * radius;
+  return make_primitive(2 * radius, 4.0 / 3.0 * kPi * r2 * radius, vpd, node_spacing, options, Eigen::Vector3d::Constant(radius),
+                        [r2](const Eigen::Vector3d& p) { return p.squaredNorm() < r2; }, "sphere");
+}
+
+GrainShape make_ellipsoid(const Eigen::Vector3d& e, double vpd, double node_spacing, ShapeOptions options) {
+  if (!(e.minCoeff() > 0)) throw ConfigError("ellipsoid: semi_axes must be > 0");
+  const Eigen::Vector3d inv = e.cwiseInverse();
+  return make_primitive(2 * std::cbrt(e.prod()), 4.0 / 3.0 * kPi * e.prod(), vpd, node_spacing, options, e,
+                        [inv](const Eigen::Vector3d& p) { return p.cwiseProduct(inv).squaredNorm() < 1; },
+                        "ellipsoid");
+}
+
+GrainShape make_box(const Eigen::Vector3d& e, double vpd, double node_spacing, ShapeOptions options) {
+  if (!(e.minCoeff() > 0)) throw ConfigError("box: half_extents must be > 0");
+  const double d_eq = std::cbrt(6 * 8 * e.prod() / kPi);
+  return make_primitive(d_eq, 8 * e.prod(), vpd, node_spacing, options, e,
+                        [e](const Eigen::Vector3d& p) { return (p.cwiseAbs().array() < e.array()).all(); }, "box");
+}
+
+Array3<std::uint8_t> rasterize_ellipsoid(const Eigen::Vector3d& e, const Eigen::Matrix3d& R, double h,
+                                         const Eigen::Vector3d& offset) {
+  Eigen::Vector3d half;
+  for (int i = 0; i < 3; ++i) half[i] = R.row(i).cwiseProduct(e.transpose()).norm();
+  const Eigen::Vector3d inv = e.cwiseInverse();
+  Eigen::Vector3d mask_origin;
+  return rasterize(half + offset.cwiseAbs(), h, offset,
+                   [&](const Eigen::Vector3d& p) { return (R.transpose() * p).cwiseProduct(inv).squaredNorm() < 1; },
+                   mask_origin);
+}
+
+}  // namespace idem::levelset
