@@ -58,3 +58,4 @@ idem_unit_test(test_levelset_shapes SOURCES unit/levelset/test_mass_properties.c
                DEPENDS idem::levelset)
 idem_cli_test(edt_build)
 idem_cli_test(edt_build_threads LABELS slow)
+idem_cli_test(simulate_dem)

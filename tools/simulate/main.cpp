@@ -17,8 +17,7 @@ int main(int argc, char** argv) {
       "on a staggered grid, RK3 with an FFT pressure projection) and writes its fields and RUN.xdmf.";
   spec.inputs_help = "an assembly (schema idem/assembly) or a YAML scene (keys 'scene' and 'simulate')";
   spec.sections = {"scene", "simulate"};
-  spec.flags = {{"restart", 0, "CHECKPOINT", "continue from a checkpoint (simulate.checkpoint_interval writes them)",
-                 false, "simulate.restart"}};
+  spec.flags = {{"restart", 0, "CHECKPOINT", "continue from a checkpoint (simulate.checkpoint_interval writes them)"}};
   spec.min_inputs = spec.max_inputs = 1;
   spec.yaml_inputs_are_config = true;
   spec.examples = {"simulate out/assemblies/M01.h5 -o out/runs/M01_dry.h5",

@@ -17,8 +17,6 @@ namespace fs = std::filesystem;
 void SimulateOptions::read(config::Section& root) {
   time.read(root);
   dem.read(root);
-  config::Section s = root.section("simulate");
-  s.read_path("restart", restart, {"", {}, "continue from this checkpoint (also --restart)"});
   scene.read(root);
   config::Section sc = root.section("scene");
   wet = fluid.read(sc);
@@ -36,7 +34,7 @@ dem::TimeSettings time_settings(const cfd::SimulateOptions& t) {
   return out;
 }
 
-void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx) {
+void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx, const dem::RunMetadata& meta) {
   const std::string output = ctx.output();
   const std::string checkpoint = fs::path(output).replace_extension(".checkpoint.h5").string();
   const std::string config_text = ctx.config().resolved_yaml(false);
@@ -46,10 +44,11 @@ void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx) {
   log::info("dry iDEM: ", system.grains.size(), " grains (", system.shapes.size(), " shapes, ", nodes, " nodes), ",
             system.walls.size(), " walls; time step ", runner.time_step(), " s (critical ", runner.critical_step(),
             " s), ", o.time.end_time, " s simulated");
-  if (!o.restart.empty()) runner.restore(o.restart, config_text);
+  const std::string restart = ctx.args().get("restart");
+  if (!restart.empty()) runner.restore(restart, config_text);
   const dem::RunSummary sum = runner.run(checkpoint, config_text);
   if (ctx.mpi().rank() != 0) return;
-  runner.write(output, ctx.file_info(cfd::kRunSchema, cfd::kRunSchemaVersion));
+  runner.write(output, ctx.file_info(cfd::kRunSchema, cfd::kRunSchemaVersion), meta);
   std::error_code ec;
   if (o.dem.checkpoint_interval > 0) fs::remove(checkpoint, ec);
   log::info("wrote ", output, ": ", sum.frames, " frames, ", sum.steps, " steps in ", format_duration(sum.wall_seconds),
@@ -71,7 +70,13 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
     dem::System system = dem::system_from_assembly(assembly, Eigen::Vector3d(g[0], g[1], g[2]));
     log::info("assembly M", assembly.morphology, ": mean sphericity ", assembly.mean_sphericity, ", friction ",
               assembly.material.friction);
-    run_dry(system, o, ctx);
+    dem::RunMetadata meta;
+    meta.morphology = assembly.morphology;
+    meta.mean_sphericity = assembly.mean_sphericity;
+    meta.mean_sphericity_wadell = assembly.mean_sphericity_wadell;
+    meta.mean_roundness = assembly.mean_roundness;
+    meta.source = in;
+    run_dry(system, o, ctx, meta);
     return;
   }
   if (o.scene.has_grains() && o.wet)
@@ -85,7 +90,9 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
   if (!o.scene.has_grains())
     throw ConfigError(cat(in, ": the scene has neither grains (scene.grains) nor a fluid (scene.fluid): nothing to simulate"));
   dem::System system = o.scene.build();
-  run_dry(system, o, ctx);
+  dem::RunMetadata meta;
+  meta.source = in;
+  run_dry(system, o, ctx, meta);
 }
 
 }  // namespace idem::coupling

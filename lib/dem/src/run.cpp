@@ -209,7 +209,7 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
   return sum;
 }
 
-void Runner::write(const std::string& path, const h5::FileInfo& info) const {
+void Runner::write(const std::string& path, const h5::FileInfo& info, const RunMetadata& meta) const {
   io::H5mdWriter w(path, info, sys_.grains.size());
   for (size_t f = 0; f < rec_.frames.size(); ++f) w.write_frame(rec_.frame_step[f], rec_.frame_time[f], rec_.frames[f]);
   auto& root = w.file().root();
@@ -227,9 +227,41 @@ void Runner::write(const std::string& path, const h5::FileInfo& info) const {
   p.set_attr("time_step", dt_);
   p.set_attr("critical_time_step", critical_);
   p.set_attr("grains", static_cast<long>(sys_.grains.size()));
+  p.set_attr("condition", meta.condition);
+  p.set_attr("morphology", static_cast<long>(meta.morphology));
+  p.set_attr("mean_sphericity", meta.mean_sphericity);
+  p.set_attr("mean_sphericity_wadell", meta.mean_sphericity_wadell);
+  p.set_attr("mean_roundness", meta.mean_roundness);
+  p.set_attr("source", meta.source);
+  p.set_attr("friction", sys_.material.friction);
+  p.set_attr("density", sys_.material.density);
+  p.set_attr("normal_stiffness", sys_.material.normal_stiffness);
+  p.set_attr("shear_stiffness", sys_.material.shear_stiffness);
+  p.set_attr("global_damping", sys_.material.global_damping);
+  p.set_attr("gravity", std::vector<double>{sys_.gravity.x(), sys_.gravity.y(), sys_.gravity.z()});
   std::vector<long> shapes;
-  for (const auto& g : sys_.grains) shapes.push_back(g.shape);
+  std::vector<double> mass, diameter;
+  double dsum = 0;
+  for (const auto& g : sys_.grains) {
+    shapes.push_back(g.shape);
+    mass.push_back(g.mass);
+    diameter.push_back(sys_.shapes[g.shape].equivalent_diameter);
+    dsum += diameter.back();
+  }
+  p.set_attr("mean_diameter", sys_.grains.empty() ? 0.0 : dsum / sys_.grains.size());
   p.write("grain_shape", shapes);
+  p.write("grain_mass", mass, {"kg"});
+  p.write("grain_diameter", diameter, {"m"});
+  std::vector<std::array<double, 3>> wp, wn;
+  std::vector<double> wr;
+  for (const auto& wall : sys_.walls) {
+    wp.push_back({wall.point.x(), wall.point.y(), wall.point.z()});
+    wn.push_back({wall.normal.x(), wall.normal.y(), wall.normal.z()});
+    wr.push_back(wall.release_time);
+  }
+  p.write("wall_point", wp, {"m"});
+  p.write("wall_normal", wn, {"1"});
+  p.write("wall_release_time", wr, {"s"});
   w.commit();
 }
 

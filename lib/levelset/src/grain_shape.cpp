@@ -162,7 +162,7 @@ GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double
   Grid body0(origin, h, dims, std::move(values));
   const MassProperties mp = mass_properties(field_of(body0), eps, opt.second_order_mass);
   if (!(mp.volume > 0)) throw NumericalError("build_shape: the level set encloses no volume");
-  out.phi = Grid(origin - mp.centroid, h, dims, std::move(body0.values()));
+  out.phi = Grid(origin - mp.centroid, h, dims, std::move(body0.values()), opt.band * h);
   out.volume = mp.volume;
   out.centroid = c0 + R * mp.centroid;
   out.principal_inertia = mp.inertia.diagonal();

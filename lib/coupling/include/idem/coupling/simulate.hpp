@@ -7,7 +7,9 @@
 //
 // The output is an H5MD run; with `simulate.checkpoint_interval` > 0 a checkpoint is written
 // beside it (RUN.checkpoint.h5) every so many minutes, and `--restart CHECKPOINT` continues a run
-// from one to the same bits. The checkpoint is removed when the run completes.
+// from one to the same bits (with the same input and configuration: the checkpoint records the
+// resolved configuration and a restart with other settings is refused). The checkpoint is
+// removed when the run completes.
 #pragma once
 
 #include <string>
@@ -29,7 +31,6 @@ struct SimulateOptions {
   dem::DemScene scene;         // scene: gravity, material, shapes, grains, walls
   cfd::FluidOptions fluid;     // scene.fluid
   bool wet = false;
-  std::string restart;         // --restart CHECKPOINT (simulate.restart)
 
   void read(config::Section& root);
 };

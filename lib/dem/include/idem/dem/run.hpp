@@ -48,6 +48,16 @@ struct TimeSettings {
   double output_interval = 1e-3;    // s between frames
 };
 
+// What a run is, for analyze: written as attributes of /parameters in the run file.
+struct RunMetadata {
+  std::string condition = "dry";   // dry | wet
+  int morphology = 0;              // 1-20 for an assembly member, 0 otherwise
+  double mean_sphericity = -1;     // Krumbein, mean over grains (-1: unknown)
+  double mean_sphericity_wadell = -1;
+  double mean_roundness = -1;
+  std::string source;              // the assembly or scene file
+};
+
 struct RunSummary {
   std::int64_t steps = 0;
   double time_step = 0;       // s
@@ -92,8 +102,9 @@ class Runner {
   // Writes a checkpoint of the current state (atomically) with `config_text` to check a restart.
   void save_checkpoint(const std::string& path, const std::string& config_text) const;
 
-  // Writes the run (H5MD) with root attributes `info`.
-  void write(const std::string& path, const h5::FileInfo& info) const;
+  // Writes the run (H5MD) with root attributes `info`; /parameters holds `meta`, the material,
+  // the time step, and per grain its shape, mass (kg) and equivalent diameter (m).
+  void write(const std::string& path, const h5::FileInfo& info, const RunMetadata& meta = {}) const;
 
   const Recording& recording() const { return rec_; }
   Engine& engine() { return engine_; }

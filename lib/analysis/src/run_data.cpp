@@ -1,0 +1,146 @@
+#include "idem/analysis/run_data.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+
+#include "idem/core/error.hpp"
+#include "idem/core/strings.hpp"
+#include "idem/io/h5.hpp"
+#include "idem/io/schema.hpp"
+
+namespace idem::analysis {
+
+namespace fs = std::filesystem;
+
+double RunData::mean_mass() const {
+  if (grain_mass.empty()) return kNaN;
+  return std::accumulate(grain_mass.begin(), grain_mass.end(), 0.0) / grain_mass.size();
+}
+
+double RunData::g() const { return std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] + gravity[2] * gravity[2]); }
+
+namespace {
+
+// A [frame][n][3] particle series: its times and values.
+void read_series(const h5::Group& grains, const std::string& name, size_t n, std::vector<double>& time,
+                 std::vector<Vec3>& value) {
+  if (!grains.has(name)) throw SchemaError(grains.where(name) + ": missing (not a run made by simulate?)");
+  const h5::Group g = grains.group(name);
+  std::vector<hsize_t> shape;
+  std::vector<double> flat = g.read<double>("value", &shape);
+  if (shape.size() != 3 || shape[1] != n || shape[2] != 3)
+    throw SchemaError(cat(g.where("value"), ": shape is not [frames][", n, "][3] (", n,
+                          " grains in /parameters/grain_mass)"));
+  time = g.read<double>("time");
+  if (time.size() != shape[0])
+    throw SchemaError(cat(g.where("time"), ": ", time.size(), " times for ", shape[0], " frames"));
+  value.resize(flat.size() / 3);
+  for (size_t k = 0; k < value.size(); ++k) value[k] = {flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]};
+  for (size_t k = 0; k < flat.size(); ++k)
+    if (!std::isfinite(flat[k]))
+      throw SchemaError(cat(g.where("value"), ": holds a non-finite value (frame ", k / (3 * n), ", grain ",
+                            (k / 3) % n, "): corrupt or failed run"));
+}
+
+double optional_number(const h5::Group& p, const std::string& name) {
+  if (!p.has_attr(name)) return kNaN;
+  const double v = p.attr_double(name);
+  return v < 0 ? kNaN : v;  // simulate writes -1 for "unknown"
+}
+
+}  // namespace
+
+RunData read_run(const std::string& path) {
+  h5::File file = h5::File::open(path, schema::kRun.name, schema::kRun.major);
+  const h5::Group& root = file.root();
+  RunData r;
+  r.path = path;
+  r.name = fs::path(path).stem().string();
+
+  if (!root.has("parameters"))
+    throw SchemaError(cat(path, ": no /parameters group (written by simulate with every run); rerun simulate"));
+  const h5::Group p = root.group("parameters");
+  auto required = [&](const std::string& name) {
+    if (!p.has_attr(name))
+      throw SchemaError(cat(p.where(), ": missing attribute '", name,
+                            "' (an older simulate? rerun simulate to make this run again)"));
+  };
+  for (const char* a : {"condition", "morphology", "mean_sphericity", "mean_roundness", "friction", "density", "gravity"})
+    required(a);
+  r.condition = p.attr_string("condition");
+  if (r.condition != "dry" && r.condition != "wet")
+    throw SchemaError(cat(p.where(), ": condition is '", r.condition, "', expected dry or wet"));
+  r.morphology = static_cast<int>(p.attr_double("morphology"));
+  r.mean_sphericity = optional_number(p, "mean_sphericity");
+  r.mean_sphericity_wadell = optional_number(p, "mean_sphericity_wadell");
+  r.mean_roundness = optional_number(p, "mean_roundness");
+  r.friction = p.attr_double("friction");
+  r.density = p.attr_double("density");
+  r.time_step = optional_number(p, "time_step");
+  const auto g = p.attr_doubles("gravity");
+  if (g.size() != 3) throw SchemaError(cat(p.where(), ": attribute 'gravity' has ", g.size(), " values, expected 3"));
+  r.gravity = {g[0], g[1], g[2]};
+
+  if (!p.has("grain_mass")) throw SchemaError(cat(p.where("grain_mass"), ": missing; rerun simulate"));
+  r.grain_mass = p.read<double>("grain_mass", nullptr, 1);
+  const size_t n = r.grain_mass.size();
+  if (n == 0) throw SchemaError(cat(path, ": the run holds no grains; nothing to analyse"));
+  for (double m : r.grain_mass)
+    if (!(m > 0) || !std::isfinite(m)) throw SchemaError(cat(p.where("grain_mass"), ": a mass is not positive"));
+  if (p.has("grain_diameter")) {
+    r.grain_diameter = p.read<double>("grain_diameter", nullptr, 1);
+    if (r.grain_diameter.size() != n)
+      throw SchemaError(cat(p.where("grain_diameter"), ": ", r.grain_diameter.size(), " values for ", n, " grains"));
+  } else {
+    // The paper's d_s = 2 (3 m / (4 π ρ))^(1/3) (its section 3).
+    for (double m : r.grain_mass) r.grain_diameter.push_back(2.0 * std::cbrt(3.0 * m / (4.0 * M_PI * r.density)));
+  }
+  r.mean_diameter = p.has_attr("mean_diameter") ? p.attr_double("mean_diameter")
+                                                 : std::accumulate(r.grain_diameter.begin(), r.grain_diameter.end(), 0.0) / n;
+  if (!(r.mean_diameter > 0)) throw SchemaError(cat(p.where(), ": mean_diameter is not positive"));
+
+  if (p.has("wall_point") && p.has("wall_normal") && p.has("wall_release_time")) {
+    const auto wp = p.read_rows<double, 3>("wall_point");
+    const auto wn = p.read_rows<double, 3>("wall_normal");
+    const auto wr = p.read<double>("wall_release_time");
+    if (wn.size() != wp.size() || wr.size() != wp.size())
+      throw SchemaError(cat(p.where(), ": wall_point, wall_normal and wall_release_time differ in length"));
+    for (size_t w = 0; w < wp.size(); ++w) r.walls.push_back({wp[w], wn[w], wr[w]});
+  }
+
+  if (!root.has("particles/grains")) throw SchemaError(cat(path, ": no /particles/grains (not a run made by simulate?)"));
+  const h5::Group grains = root.group("particles/grains");
+  read_series(grains, "position", n, r.frame_time, r.position);
+  if (r.frame_time.empty()) throw SchemaError(cat(path, ": the run holds no frames; nothing to analyse"));
+  std::vector<double> vtime;
+  read_series(grains, "velocity", n, vtime, r.velocity);
+  if (vtime.size() != r.frame_time.size())
+    throw SchemaError(cat(grains.where("velocity"), ": ", vtime.size(), " frames, position has ", r.frame_time.size()));
+
+  const bool have_energy = root.has("observables/kinetic_energy_x/value") && root.has("observables/kinetic_energy_z/value");
+  if (have_energy) {
+    const h5::Group obs = root.group("observables");
+    r.energy_time = obs.read<double>("kinetic_energy_x/time", nullptr, 1);
+    r.kinetic_energy_x = obs.read<double>("kinetic_energy_x/value", nullptr, 1);
+    r.kinetic_energy_z = obs.read<double>("kinetic_energy_z/value", nullptr, 1);
+    if (r.kinetic_energy_x.size() != r.energy_time.size() || r.kinetic_energy_z.size() != r.energy_time.size())
+      throw SchemaError(cat(obs.where(), ": kinetic_energy_x and kinetic_energy_z differ in length from their time"));
+  }
+  if (r.energy_time.empty()) {
+    // Eq. 37 from the frames: coarser in time than the observables, but the same quantity.
+    for (size_t f = 0; f < r.frames(); ++f) {
+      double ex = 0, ez = 0;
+      for (size_t i = 0; i < n; ++i) {
+        ex += 0.5 * r.grain_mass[i] * r.v(f, i)[0] * r.v(f, i)[0];
+        ez += 0.5 * r.grain_mass[i] * r.v(f, i)[2] * r.v(f, i)[2];
+      }
+      r.energy_time.push_back(r.frame_time[f]);
+      r.kinetic_energy_x.push_back(ex / n);
+      r.kinetic_energy_z.push_back(ez / n);
+    }
+  }
+  return r;
+}
+
+}  // namespace idem::analysis
