@@ -67,22 +67,25 @@ void nodes_in_level_set(const System& sys, int ia, int ib, std::uint32_t flag, d
   // One transform per node, A's body frame to B's: x_b = M x_a + t.
   const Eigen::Matrix3d M = B.rotation.transpose() * Ra;
   const Eigen::Vector3d t = B.rotation.transpose() * (A.position - B.position);
-  // Only A's nodes within B's bounding sphere can be inside B.
+  // Only A's nodes within B's bounding sphere and B's grid box can be inside B: the box, turned
+  // into A's frame, and the sphere give two boxes whose intersection bounds the search.
   const double rb = sb.bounding_radius();
-  const Eigen::Vector3d centre_a = Ra.transpose() * (B.position - A.position);
   const levelset::Grid& grid = sb.phi;
   const Eigen::Vector3d lo = grid.lower(), hi = grid.upper();
-  // p is within half a cell diagonal (0.87 spacings) of the nearest node and |∇φ| ≤ 1, so a
-  // nearest value above 1.75 spacings means φ(p) > 0: the early exit never drops a contact.
-  const double reach = 1.75 * grid.spacing();
-  sa.for_nodes_near(centre_a, rb, [&](int i) {
+  const Eigen::Matrix3d Mt = M.transpose();  // B's body frame to A's
+  const Eigen::Vector3d centre_a = -(Mt * t);  // B's centre of mass in A's frame
+  const Eigen::Vector3d box_centre = Mt * (0.5 * (lo + hi)) + centre_a;
+  const Eigen::Vector3d box_half = Mt.cwiseAbs() * (0.5 * (hi - lo));
+  const Eigen::Vector3d query_lo = (box_centre - box_half).cwiseMax(centre_a - Eigen::Vector3d::Constant(rb));
+  const Eigen::Vector3d query_hi = (box_centre + box_half).cwiseMin(centre_a + Eigen::Vector3d::Constant(rb));
+  sa.for_nodes_in_box(query_lo, query_hi, centre_a, rb, [&](int i) {
     const Eigen::Vector3d pb = M * sa.nodes[i] + t;
     if (pb.squaredNorm() > rb * rb) return;
     if ((pb.array() < lo.array()).any() || (pb.array() > hi.array()).any()) return;
     ++r.node_checks;
     Eigen::Vector3d grad;
     double phi;
-    if (!grid.inside_query(pb, reach, phi, grad)) return;
+    if (!grid.inside_query(pb, phi, grad)) return;
     const Eigen::Vector3d p = A.position + Ra * sa.nodes[i];
     const double gn = grad.norm();
     if (!(gn > 0)) return;
@@ -123,9 +126,9 @@ PairResult ContactModel::evaluate(const System& sys, const Pair& pair, double dt
     const Wall& w = sys.walls[-pair.b - 1];
     const double dist = (A.position - w.point).dot(w.normal);
     const Eigen::Vector3d nb = A.rotation.transpose() * w.normal;
-    for (int i = 0; i < static_cast<int>(sa.nodes.size()); ++i) {
+    sa.for_nodes_below(nb, dist, [&](int i) {
       const double phi = dist + sa.nodes[i].dot(nb);
-      if (phi >= 0) continue;
+      if (phi >= 0) return;
       ++r.node_checks;
       const Stiffness k = node_stiffness(m, sa, i);
       const Eigen::Vector3d f_n = -k.kn * phi * w.normal;
@@ -144,7 +147,7 @@ PairResult ContactModel::evaluate(const System& sys, const Pair& pair, double dt
         r.min_phi = phi;
         r.min_phi_grain = pair.a;
       }
-    }
+    });
     return r;
   }
   const Grain& B = sys.grains[pair.b];

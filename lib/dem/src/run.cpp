@@ -70,6 +70,19 @@ double Runner::mechanical_energy() const {
   return e;
 }
 
+double Runner::synchronized_energy() const {
+  // At the start of the step just taken: saved_ holds positions, half-step velocity and momentum.
+  double e = engine_.stats().elastic_energy;
+  for (size_t i = 0; i < sys_.grains.size(); ++i) {
+    const Grain& g = sys_.grains[i];
+    const Eigen::Vector3d v = 0.5 * (saved_[i].velocity + g.velocity);
+    const Eigen::Vector3d l = 0.5 * (saved_[i].body_momentum + g.body_momentum);
+    e += 0.5 * g.mass * v.squaredNorm() + 0.5 * l.cwiseAbs2().cwiseQuotient(g.inertia).sum() -
+         g.mass * sys_.gravity.dot(saved_[i].position - start_position_[i]);
+  }
+  return e;
+}
+
 void Runner::record_frame() {
   io::ParticleFrame f;
   for (const auto& g : sys_.grains) {
@@ -131,8 +144,8 @@ void Runner::check_state(double budget) {
                                " s) or the contact stiffness too high"));
   }
   check_overlap();
-  if (engine_.step_count % settings_.check_interval == 0) {
-    const double growth = mechanical_energy() - energy0_ - work_external_;
+  if (engine_.step_count % settings_.check_interval == 0 && saved_.size() == sys_.grains.size()) {
+    const double growth = synchronized_energy() - energy0_ - work_external_;
     if (growth > settings_.energy_growth_tolerance * budget && growth > 1e-30) {
       int fastest = 0;
       double kmax = -1;
@@ -172,17 +185,26 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
       before_step(engine_);
       has_external_ = true;
     }
+    // Energy checks use the state at the start of the step: positions and contacts there, and
+    // the velocity there, the mean of the half-step velocities before and after (leapfrog's
+    // v(t − Δt/2) alone is first-order off, which a strong transient shows as spurious growth).
+    const bool checking = (engine_.step_count + 1) % settings_.check_interval == 0;
+    if (checking) {
+      saved_.resize(sys_.grains.size());
+      for (size_t i = 0; i < sys_.grains.size(); ++i)
+        saved_[i] = {sys_.grains[i].position, sys_.grains[i].velocity, sys_.grains[i].body_momentum};
+    }
     // Work of external forces and moving walls over this step, at the mid-step velocities.
     engine_.step(dt_);
     double ext = engine_.wall_power();
     if (has_external_)
       for (const auto& g : sys_.grains) ext += g.external_force.dot(g.velocity) + g.external_torque.dot(g.angular_velocity);
     work_external_ += ext * dt_;
-    if (engine_.step_count % settings_.check_interval == 0) {
+    if (checking) {
       double in_play = 0;
       for (size_t i = 0; i < sys_.grains.size(); ++i) {
         const Grain& g = sys_.grains[i];
-        in_play += std::fabs(g.mass * sys_.gravity.dot(g.position - start_position_[i])) + g.kinetic_energy();
+        in_play += std::fabs(g.mass * sys_.gravity.dot(saved_[i].position - start_position_[i])) + g.kinetic_energy();
       }
       budget_ = std::max({budget_, in_play + engine_.stats().elastic_energy, std::fabs(energy0_), std::fabs(work_external_)});
     }
@@ -190,7 +212,10 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
     sum.node_checks += engine_.stats().node_checks;
     check_state(budget_);
     if (engine_.step_count % settings_.observable_interval == 0) record_observables();
-    if (engine_.time >= next_frame_ * time_.output_interval - 0.5 * dt_ || engine_.step_count == total_steps) {
+    // Frames on the output grid, and the end state unless a frame was just written.
+    const bool final_frame = engine_.step_count == total_steps &&
+                             engine_.time - rec_.frame_time.back() > 0.25 * time_.output_interval;
+    if (engine_.time >= next_frame_ * time_.output_interval - 0.5 * dt_ || final_frame) {
       record_frame();
       ++next_frame_;
     }

@@ -29,8 +29,8 @@ void Shape::finalize() {
   bounding_radius_ += 0.5 * phi.spacing();
   grid_centre_ = 0.5 * (phi.lower() + phi.upper());
   grid_radius_ = 0.5 * (phi.upper() - phi.lower()).norm();
-  // Bins about a quarter of the diameter wide: a contact touches a few of the 64 bins.
-  bins_ = std::clamp(static_cast<int>(std::cbrt(static_cast<double>(nodes.size()) / 4.0)), 1, 8);
+  // Bins of about two node spacings: a contact region touches a few of them.
+  bins_ = std::clamp(static_cast<int>(std::cbrt(static_cast<double>(nodes.size()) / 2.0)), 1, 12);
   const double size = 2 * bounding_radius_ / bins_;
   inv_bin_size_ = 1.0 / size;
   auto bin_index = [&](const Eigen::Vector3d& p) {

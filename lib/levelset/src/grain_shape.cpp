@@ -154,15 +154,17 @@ GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double
     if (opt.preserve_volume) {
       const double c = volume_preserving_shift(field_of(tmp), eps, target, 4 * sigma + 4 * h,
                                                opt.second_order_mass);
-      for (float& v : tmp.values()) v = static_cast<float>(v + c);
+      values = tmp.release_values();
+      for (float& v : values) v = static_cast<float>(v + c);
+      tmp = Grid(origin, h, dims, std::move(values));
     }
-    values = std::move(tmp.values());
+    values = tmp.release_values();
   }
   // 7. Mass properties on the body grid; the residual centre offset goes into the origin.
   Grid body0(origin, h, dims, std::move(values));
   const MassProperties mp = mass_properties(field_of(body0), eps, opt.second_order_mass);
   if (!(mp.volume > 0)) throw NumericalError("build_shape: the level set encloses no volume");
-  out.phi = Grid(origin - mp.centroid, h, dims, std::move(body0.values()), opt.band * h);
+  out.phi = Grid(origin - mp.centroid, h, dims, body0.release_values(), opt.band * h);
   out.volume = mp.volume;
   out.centroid = c0 + R * mp.centroid;
   out.principal_inertia = mp.inertia.diagonal();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "idem/core/error.hpp"
 #include "idem/core/strings.hpp"
@@ -17,6 +18,31 @@ Grid::Grid(const Eigen::Vector3d& origin, double spacing, const std::array<int, 
   const size_t n = static_cast<size_t>(dims[0]) * dims[1] * dims[2];
   if (values_.size() != n)
     throw SchemaError(cat("level-set grid has ", values_.size(), " values for ", n, " nodes"));
+  build_coarse();
+}
+
+void Grid::build_coarse() {
+  // Block b along an axis covers cells kBlock·b .. kBlock·b + kBlock − 1, hence nodes
+  // kBlock·b .. kBlock·b + kBlock (its far face included).
+  for (int a = 0; a < 3; ++a) coarse_dims_[a] = (dims_[a] - 2) / kBlock + 1;
+  coarse_min_.assign(static_cast<size_t>(coarse_dims_[0]) * coarse_dims_[1] * coarse_dims_[2],
+                     std::numeric_limits<float>::infinity());
+  for (int k = 0; k < dims_[2]; ++k) {
+    const int bk0 = std::max(0, (k - 1) / kBlock), bk1 = std::min(coarse_dims_[2] - 1, k / kBlock);
+    for (int j = 0; j < dims_[1]; ++j) {
+      const int bj0 = std::max(0, (j - 1) / kBlock), bj1 = std::min(coarse_dims_[1] - 1, j / kBlock);
+      for (int i = 0; i < dims_[0]; ++i) {
+        const int bi0 = std::max(0, (i - 1) / kBlock), bi1 = std::min(coarse_dims_[0] - 1, i / kBlock);
+        const float v = at(i, j, k);
+        for (int bk = bk0; bk <= bk1; ++bk)
+          for (int bj = bj0; bj <= bj1; ++bj)
+            for (int bi = bi0; bi <= bi1; ++bi) {
+              float& m = coarse_min_[(static_cast<size_t>(bk) * coarse_dims_[1] + bj) * coarse_dims_[0] + bi];
+              m = std::min(m, v);
+            }
+      }
+    }
+  }
 }
 
 Eigen::Vector3d Grid::upper() const {
@@ -46,18 +72,18 @@ inline void locate(double g, int n, int& i, double& t) {
 }
 }  // namespace
 
-bool Grid::inside_query(const Eigen::Vector3d& p, double reach, double& phi, Eigen::Vector3d& grad) const {
+bool Grid::inside_query(const Eigen::Vector3d& p, double& phi, Eigen::Vector3d& grad) const {
   const Eigen::Vector3d g = (p - origin_) * inv_h_;
   int i, j, k;
   double tx, ty, tz;
   locate(g.x(), dims_[0], i, tx);
   locate(g.y(), dims_[1], j, ty);
   locate(g.z(), dims_[2], k, tz);
+  const float block_min =
+      coarse_min_[(static_cast<size_t>(k / kBlock) * coarse_dims_[1] + j / kBlock) * coarse_dims_[0] + i / kBlock];
+  if (block_min >= 0) return false;
   const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
   const float* c = &values_[k * sz + j * sy + i];
-  // The nearest of the cell's corners.
-  const size_t near = (tx >= 0.5 ? sx : 0) + (ty >= 0.5 ? sy : 0) + (tz >= 0.5 ? sz : 0);
-  if (c[near] > reach) return false;
   const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
   const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
   const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);

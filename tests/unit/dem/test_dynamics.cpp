@@ -3,6 +3,7 @@
 
 #include "analytic_shapes.hpp"
 #include "idem/dem/engine.hpp"
+#include "idem/dem/run.hpp"
 #include "idem/dem/timestep.hpp"
 
 using namespace idem;
@@ -34,7 +35,8 @@ TEST(Dynamics, SphereOnAWallSettlesAtTheOverlapItsNodesPredict) {
   sys.grains = {g};
   sys.walls.push_back(dem::Wall{"floor", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()});
   sys.assign_mass_properties();
-  const double dt = dem::stable_time_step(sys, 4, 0.1).chosen;
+  const dem::DemSettings defaults;  // the automatic step simulate uses
+  const double dt = dem::stable_time_step(sys, defaults.expected_contact_nodes, defaults.safety).chosen;
   dem::Engine engine(sys);
   while (engine.time < 2.0) engine.step(dt);
   const double delta = kR - sys.grains[0].position.z();
@@ -90,7 +92,7 @@ TEST(Dynamics, TractionLawSphereSettlesAtTheDiscreteEquilibrium) {
 
 TEST(Dynamics, HeadOnCollisionConservesEnergyAndMomentum) {
   // Undamped, elastic: kinetic energy after separation equals that before within 0.5 %
-  // (leapfrog's contact-entry/exit error at Δt = 0.1 Δt_c is far smaller); momentum is
+  // (leapfrog's contact-entry/exit error at the automatic step is far smaller); momentum is
   // conserved to round-off because every node force has its exact reaction.
   dem::System sys;
   sys.shapes.push_back(test::sphere(kR, 400));
@@ -106,7 +108,8 @@ TEST(Dynamics, HeadOnCollisionConservesEnergyAndMomentum) {
   sys.assign_mass_properties();
   const double e0 = kinetic(sys);
   const Eigen::Vector3d p0 = momentum(sys);
-  const double dt = dem::stable_time_step(sys, 4, 0.1).chosen;
+  const dem::DemSettings defaults;  // the automatic step simulate uses
+  const double dt = dem::stable_time_step(sys, defaults.expected_contact_nodes, defaults.safety).chosen;
   dem::Engine engine(sys);
   bool touched = false;
   for (int i = 0; i < 200000; ++i) {

@@ -20,15 +20,16 @@ dem::System falling_spheres() {
   sys.shapes.push_back(test::sphere(kR, 200));
   for (int i = 0; i < 8; ++i) {
     dem::Grain g;
-    g.position = Eigen::Vector3d((i % 2) * 2.05 * kR + 0.1 * kR * (i % 3), ((i / 2) % 2) * 2.05 * kR, kR * (1.2 + 2.2 * (i / 4)));
+    // Apart at t = 0 (centres at least 2.05 R apart, walls at least 0.1 R away).
+    g.position = Eigen::Vector3d((i % 2) * 2.3 * kR + 0.05 * kR * (i % 3), ((i / 2) % 2) * 2.05 * kR, kR * (1.2 + 2.2 * (i / 4)));
     g.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d(1, 1, 0).normalized()));
     // The upper layer falls faster, so that it lands on the lower one.
     g.velocity = Eigen::Vector3d(0.01 * (i % 3), -0.02 * (i % 2), i / 4 ? -0.1 : 0.0);
     sys.grains.push_back(g);
   }
   const double L = 4.5 * kR;
-  sys.walls = {{"floor", {0, 0, 0}, {0, 0, 1}},        {"x-", {-kR, 0, 0}, {1, 0, 0}},
-               {"x+", {L - kR, 0, 0}, {-1, 0, 0}},    {"y-", {0, -kR, 0}, {0, 1, 0}},
+  sys.walls = {{"floor", {0, 0, 0}, {0, 0, 1}},        {"x-", {-1.1 * kR, 0, 0}, {1, 0, 0}},
+               {"x+", {L - kR, 0, 0}, {-1, 0, 0}},    {"y-", {0, -1.1 * kR, 0}, {0, 1, 0}},
                {"y+", {0, L - kR, 0}, {0, -1, 0}}};
   sys.assign_mass_properties();
   return sys;
@@ -71,9 +72,13 @@ TEST(Run, RestartFromACheckpointGivesTheSameBits) {
   }
   ASSERT_EQ(ra.recording().frames.size(), rc.recording().frames.size());
   EXPECT_EQ(ra.recording().observable_values, rc.recording().observable_values);
+  // The upper layer lands on the lower one at about 0.9 ms; walls cannot be reached before
+  // 2 ms nor the floor before 4 ms, so contacts before 1.5 ms are between grains.
   const auto& pairs = ra.recording().observable_values[6];  // contact_pairs
-  // More than the four floor contacts of the lower layer at once: the layers collided too.
-  EXPECT_GT(*std::max_element(pairs.begin(), pairs.end()), 4.0);
+  const auto& times = ra.recording().observable_time;
+  double early = 0;
+  for (size_t k = 0; k < times.size() && times[k] < 1.5e-3; ++k) early = std::max(early, pairs[k]);
+  EXPECT_GT(early, 0.0);
   // A checkpoint from other settings is refused.
   dem::System d = falling_spheres();
   dem::Runner rd(d, t, s);

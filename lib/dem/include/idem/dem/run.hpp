@@ -29,7 +29,7 @@ namespace idem::dem {
 
 // The DEM's keys of the `simulate` section.
 struct DemSettings {
-  double safety = 0.1;                // automatic Δt as a fraction of the critical 2/ω
+  double safety = 0.25;               // automatic Δt as a fraction of the critical 2/ω
   double expected_contact_nodes = 4;  // contact nodes per side assumed by the automatic Δt
   bool force_time_step = false;       // accept a time_step beyond the stable limit
   double checkpoint_interval = 0;     // minutes of wall time between checkpoints; 0: none
@@ -115,6 +115,7 @@ class Runner {
   void check_state(double start_energy_budget);
   void check_overlap() const;
   double mechanical_energy() const;
+  double synchronized_energy() const;
 
   System& sys_;
   TimeSettings time_;
@@ -129,6 +130,10 @@ class Runner {
   std::vector<Eigen::Vector3d> start_position_;
   double max_overlap_ = 0;
   bool has_external_ = false;  // external forces are set (a coupled run)
+  struct Saved {
+    Eigen::Vector3d position, velocity, body_momentum;
+  };
+  std::vector<Saved> saved_;   // state at the start of a checked step
 };
 
 }  // namespace idem::dem

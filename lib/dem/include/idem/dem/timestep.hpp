@@ -5,7 +5,8 @@
 // contact at lever arm r (the bounding radius) from the centre of mass, the stiffest mode has
 //   ω² = k_eff (1/m + r²/I_min),
 // and leapfrog is stable for Δt < Δt_c = 2/ω. The automatic step is safety·Δt_c; the default
-// safety 0.1 resolves the contact period 2π/ω with about 31 steps.
+// safety 0.25 (simulate.safety) resolves the contact period 2π/ω with about 12.6 steps, the
+// usual DEM margin: leapfrog's energy error per contact is then O((ωΔt)²/24) ≈ 1 %, bounded.
 #pragma once
 
 #include <string>

@@ -27,7 +27,12 @@ class Grid {
   // Half-width of the band within which |φ| is a true distance (m); 0 when the whole grid is.
   double band() const { return band_; }
   const std::vector<float>& values() const { return values_; }
-  std::vector<float>& values() { return values_; }
+  // Moves the values out (the grid is left empty). There is no mutable access: the coarse map
+  // must always describe the values, so a changed field becomes a new Grid.
+  std::vector<float> release_values() {
+    coarse_min_.clear();
+    return std::move(values_);
+  }
   bool empty() const { return values_.empty(); }
 
   // Body-frame box covered by the nodes.
@@ -46,11 +51,14 @@ class Grid {
   // φ at p and its gradient (of the interpolant; zero outside the grid's box).
   double value_and_gradient(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const;
 
-  // The contact query for a point known to lie inside the box: false, at the cost of one load,
-  // when the nearest node is more than `reach` (m) outside (then φ > 0 at p, since |∇φ| ≤ 1
-  // and p is within half a cell diagonal of that node, for reach ≥ √3/2·spacing); otherwise φ and,
-  // when φ < 0, its gradient. Returns true when φ < 0.
-  bool inside_query(const Eigen::Vector3d& p, double reach, double& phi, Eigen::Vector3d& gradient) const;
+  // The contact query for a point known to lie inside the box. First the coarse map: the
+  // minimum of φ over the nodes of each block of kBlock³ cells (and its far faces), a small table
+  // that stays in cache; trilinear values are convex combinations of corner values, so a
+  // positive block minimum proves φ > 0 in the whole block and the fine grid is not touched.
+  // Then φ itself and, when φ < 0, its gradient. Returns true when φ < 0.
+  bool inside_query(const Eigen::Vector3d& p, double& phi, Eigen::Vector3d& gradient) const;
+
+  static constexpr int kBlock = 2;
 
  private:
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
@@ -59,6 +67,9 @@ class Grid {
   std::array<int, 3> dims_{0, 0, 0};
   std::vector<float> values_;
   double band_ = 0.0;
+  std::array<int, 3> coarse_dims_{0, 0, 0};
+  std::vector<float> coarse_min_;  // [bz][by][bx]: min φ over the block's nodes
+  void build_coarse();
 };
 
 }  // namespace idem::levelset
