@@ -8,6 +8,9 @@ find_package(TBB REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# Plots (analyze): PLplot's C API; PNGs come from its cairo driver (plplot-driver-cairo, a plug-in
+# loaded at run time, so only the package list can require it).
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 # Debian ships OpenVDB's find-module under its own cmake folder.
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)

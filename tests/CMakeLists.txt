@@ -59,3 +59,8 @@ idem_unit_test(test_levelset_shapes SOURCES unit/levelset/test_mass_properties.c
 idem_cli_test(edt_build)
 idem_cli_test(edt_build_threads LABELS slow)
 idem_cli_test(simulate_dem)
+idem_unit_test(test_analysis SOURCES unit/analysis/test_fit.cpp unit/analysis/test_measures.cpp
+               unit/analysis/test_analyze.cpp DEPENDS idem::analysis)
+idem_cli_test(analyze)
+idem_cli_test(analyze_paraview)
+set_tests_properties(cli.analyze_paraview PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,1 +1,1 @@
-idem_tool(analyze SOURCES main.cpp DEPENDS idem::io)
+idem_tool(analyze SOURCES main.cpp DEPENDS idem::analysis)

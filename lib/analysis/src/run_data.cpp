@@ -51,8 +51,10 @@ double optional_number(const h5::Group& p, const std::string& name) {
 
 }  // namespace
 
-RunData read_run(const std::string& path) {
-  h5::File file = h5::File::open(path, schema::kRun.name, schema::kRun.major);
+namespace {
+
+// Everything but the frames' values and the energies, from an open run file.
+RunData read_header(const h5::File& file, const std::string& path) {
   const h5::Group& root = file.root();
   RunData r;
   r.path = path;
@@ -109,14 +111,41 @@ RunData read_run(const std::string& path) {
     for (size_t w = 0; w < wp.size(); ++w) r.walls.push_back({wp[w], wn[w], wr[w]});
   }
 
-  if (!root.has("particles/grains")) throw SchemaError(cat(path, ": no /particles/grains (not a run made by simulate?)"));
+  if (!root.has("particles/grains/position/value") || !root.has("particles/grains/position/time"))
+    throw SchemaError(cat(path, ": no /particles/grains/position/{time,value} (not a run made by simulate?)"));
+  const h5::Group grains = root.group("particles/grains");
+  const auto shape = grains.shape("position/value");
+  if (shape.size() != 3 || shape[1] != n || shape[2] != 3)
+    throw SchemaError(cat(grains.where("position/value"), ": shape is not [frames][", n, "][3]"));
+  if (shape[0] == 0) throw SchemaError(cat(path, ": the run holds no frames; nothing to analyse"));
+  r.frame_time = grains.read<double>("position/time", nullptr, 1);
+  if (r.frame_time.size() != shape[0])
+    throw SchemaError(cat(grains.where("position/time"), ": ", r.frame_time.size(), " times for ", shape[0], " frames"));
+  return r;
+}
+
+}  // namespace
+
+RunData read_run_header(const std::string& path) {
+  h5::File file = h5::File::open(path, schema::kRun.name, schema::kRun.major);
+  return read_header(file, path);
+}
+
+RunData read_run(const std::string& path) {
+  h5::File file = h5::File::open(path, schema::kRun.name, schema::kRun.major);
+  RunData r = read_header(file, path);
+  const h5::Group& root = file.root();
+  const size_t n = r.grains();
   const h5::Group grains = root.group("particles/grains");
   read_series(grains, "position", n, r.frame_time, r.position);
-  if (r.frame_time.empty()) throw SchemaError(cat(path, ": the run holds no frames; nothing to analyse"));
   std::vector<double> vtime;
   read_series(grains, "velocity", n, vtime, r.velocity);
   if (vtime.size() != r.frame_time.size())
     throw SchemaError(cat(grains.where("velocity"), ": ", vtime.size(), " frames, position has ", r.frame_time.size()));
+  read_series(grains, "angular_velocity", n, vtime, r.angular_velocity);
+  if (vtime.size() != r.frame_time.size())
+    throw SchemaError(cat(grains.where("angular_velocity"), ": ", vtime.size(), " frames, position has ",
+                          r.frame_time.size()));
 
   const bool have_energy = root.has("observables/kinetic_energy_x/value") && root.has("observables/kinetic_energy_z/value");
   if (have_energy) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace idem::dem {
 
@@ -78,17 +79,30 @@ void nodes_in_level_set(const System& sys, int ia, int ib, std::uint32_t flag, d
   const Eigen::Vector3d box_half = Mt.cwiseAbs() * (0.5 * (hi - lo));
   const Eigen::Vector3d query_lo = (box_centre - box_half).cwiseMax(centre_a - Eigen::Vector3d::Constant(rb));
   const Eigen::Vector3d query_hi = (box_centre + box_half).cwiseMin(centre_a + Eigen::Vector3d::Constant(rb));
+  // Pass 1: the nodes that may be inside B, their cells located and prefetched.
+  struct Candidate {
+    int node;
+    levelset::Grid::Cell cell;
+  };
+  static thread_local std::vector<Candidate> candidates;
+  candidates.clear();
   sa.for_nodes_in_box(query_lo, query_hi, centre_a, rb, [&](int i) {
     const Eigen::Vector3d pb = M * sa.nodes[i] + t;
     if (pb.squaredNorm() > rb * rb) return;
     if ((pb.array() < lo.array()).any() || (pb.array() > hi.array()).any()) return;
     ++r.node_checks;
+    const levelset::Grid::Cell cell = grid.locate_and_prefetch(pb);
+    if (cell.offset >= 0) candidates.push_back({i, cell});
+  });
+  // Pass 2: interpolate, and the contact forces of the nodes inside.
+  for (const Candidate& cand : candidates) {
+    const int i = cand.node;
     Eigen::Vector3d grad;
     double phi;
-    if (!grid.inside_query(pb, phi, grad)) return;
+    if (!grid.interpolate(cand.cell, phi, grad)) continue;
     const Eigen::Vector3d p = A.position + Ra * sa.nodes[i];
     const double gn = grad.norm();
-    if (!(gn > 0)) return;
+    if (!(gn > 0)) continue;
     const Eigen::Vector3d n = B.rotation * (grad / gn);  // B's outward normal, lab
     const Stiffness k = node_stiffness(m, sa, i);
     const Eigen::Vector3d f_n = -k.kn * phi * n;         // pushes A out of B
@@ -110,7 +124,7 @@ void nodes_in_level_set(const System& sys, int ia, int ib, std::uint32_t flag, d
       r.min_phi = phi;
       r.min_phi_grain = ia;
     }
-  });
+  }
 }
 
 }  // namespace

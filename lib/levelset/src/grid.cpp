@@ -18,31 +18,28 @@ Grid::Grid(const Eigen::Vector3d& origin, double spacing, const std::array<int, 
   const size_t n = static_cast<size_t>(dims[0]) * dims[1] * dims[2];
   if (values_.size() != n)
     throw SchemaError(cat("level-set grid has ", values_.size(), " values for ", n, " nodes"));
-  build_coarse();
+  build_mask();
 }
 
-void Grid::build_coarse() {
-  // Block b along an axis covers cells kBlock·b .. kBlock·b + kBlock − 1, hence nodes
-  // kBlock·b .. kBlock·b + kBlock (its far face included).
-  for (int a = 0; a < 3; ++a) coarse_dims_[a] = (dims_[a] - 2) / kBlock + 1;
-  coarse_min_.assign(static_cast<size_t>(coarse_dims_[0]) * coarse_dims_[1] * coarse_dims_[2],
-                     std::numeric_limits<float>::infinity());
-  for (int k = 0; k < dims_[2]; ++k) {
-    const int bk0 = std::max(0, (k - 1) / kBlock), bk1 = std::min(coarse_dims_[2] - 1, k / kBlock);
-    for (int j = 0; j < dims_[1]; ++j) {
-      const int bj0 = std::max(0, (j - 1) / kBlock), bj1 = std::min(coarse_dims_[1] - 1, j / kBlock);
+void Grid::build_mask() {
+  const size_t cx = dims_[0] - 1, cy = dims_[1] - 1, cz = dims_[2] - 1;
+  negative_cells_.assign((cx * cy * cz + 63) / 64, 0);
+  // A node with φ < 0 marks the (up to) eight cells it is a corner of.
+  for (int k = 0; k < dims_[2]; ++k)
+    for (int j = 0; j < dims_[1]; ++j)
       for (int i = 0; i < dims_[0]; ++i) {
-        const int bi0 = std::max(0, (i - 1) / kBlock), bi1 = std::min(coarse_dims_[0] - 1, i / kBlock);
-        const float v = at(i, j, k);
-        for (int bk = bk0; bk <= bk1; ++bk)
-          for (int bj = bj0; bj <= bj1; ++bj)
-            for (int bi = bi0; bi <= bi1; ++bi) {
-              float& m = coarse_min_[(static_cast<size_t>(bk) * coarse_dims_[1] + bj) * coarse_dims_[0] + bi];
-              m = std::min(m, v);
+        if (!(at(i, j, k) < 0)) continue;
+        for (int dk = -1; dk <= 0; ++dk)
+          for (int dj = -1; dj <= 0; ++dj)
+            for (int di = -1; di <= 0; ++di) {
+              const int ci = i + di, cj = j + dj, ck = k + dk;
+              if (ci < 0 || cj < 0 || ck < 0 || ci >= static_cast<int>(cx) || cj >= static_cast<int>(cy) ||
+                  ck >= static_cast<int>(cz))
+                continue;
+              const size_t b = (static_cast<size_t>(ck) * cy + cj) * cx + ci;
+              negative_cells_[b >> 6] |= std::uint64_t(1) << (b & 63);
             }
       }
-    }
-  }
 }
 
 Eigen::Vector3d Grid::upper() const {
@@ -79,11 +76,49 @@ bool Grid::inside_query(const Eigen::Vector3d& p, double& phi, Eigen::Vector3d& 
   locate(g.x(), dims_[0], i, tx);
   locate(g.y(), dims_[1], j, ty);
   locate(g.z(), dims_[2], k, tz);
-  const float block_min =
-      coarse_min_[(static_cast<size_t>(k / kBlock) * coarse_dims_[1] + j / kBlock) * coarse_dims_[0] + i / kBlock];
-  if (block_min >= 0) return false;
+  if (!cell_may_be_inside(i, j, k)) return false;
   const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
   const float* c = &values_[k * sz + j * sy + i];
+  const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
+  const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
+  const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);
+  const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
+  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
+  phi = c0 + tz * (c1 - c0);
+  if (phi >= 0) return false;
+  const double dx0 = (c100 - c000) + ty * ((c110 - c010) - (c100 - c000));
+  const double dx1 = (c101 - c001) + ty * ((c111 - c011) - (c101 - c001));
+  const double dy0 = c10 - c00, dy1 = c11 - c01;
+  grad = Eigen::Vector3d(dx0 + tz * (dx1 - dx0), dy0 + tz * (dy1 - dy0), c1 - c0) * inv_h_;
+  return true;
+}
+
+Grid::Cell Grid::locate_and_prefetch(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d g = (p - origin_) * inv_h_;
+  int i, j, k;
+  double tx, ty, tz;
+  locate(g.x(), dims_[0], i, tx);
+  locate(g.y(), dims_[1], j, ty);
+  locate(g.z(), dims_[2], k, tz);
+  Cell c;
+  if (!cell_may_be_inside(i, j, k)) return c;
+  const size_t sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
+  c.offset = static_cast<long>(k * sz + j * sy + i);
+  c.t[0] = tx;
+  c.t[1] = ty;
+  c.t[2] = tz;
+  const float* v = &values_[c.offset];
+  __builtin_prefetch(v);
+  __builtin_prefetch(v + sy);
+  __builtin_prefetch(v + sz);
+  __builtin_prefetch(v + sz + sy);
+  return c;
+}
+
+bool Grid::interpolate(const Cell& cell, double& phi, Eigen::Vector3d& grad) const {
+  const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
+  const float* c = &values_[cell.offset];
+  const double tx = cell.t[0], ty = cell.t[1], tz = cell.t[2];
   const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
   const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
   const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);

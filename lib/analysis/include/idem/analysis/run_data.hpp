@@ -1,7 +1,8 @@
 // A collapse run as analyze sees it: what simulate wrote into an H5MD run file (schema
 // "idem/run", ../shared/DESIGN.md §3; layout in lib/dem/src/run.cpp, Runner::write):
 //
-//   /particles/grains/{position,velocity}/{step,time,value}   value [frame][n][3] (m, m/s)
+//   /particles/grains/{position,velocity,angular_velocity}/{step,time,value}
+//                value [frame][n][3] (m, m/s, rad/s)
 //   /observables/kinetic_energy_{x,z}/{step,time,value}      mean over grains of m v_x²/2, m v_z²/2 (J)
 //   /parameters  attributes condition, morphology, mean_sphericity (Krumbein), mean_roundness,
 //                friction, density, gravity [3], mean_diameter; datasets grain_mass (kg),
@@ -51,6 +52,7 @@ struct RunData {
   std::vector<double> frame_time;  // s
   std::vector<Vec3> position;      // m
   std::vector<Vec3> velocity;      // m/s
+  std::vector<Vec3> angular_velocity;  // rad/s (lab frame)
 
   // The mean kinetic energy per grain (paper eq. 37), as sampled by simulate (every step by
   // default); from the frames' velocities when the file has no such observables.
@@ -70,5 +72,8 @@ struct RunData {
 // Reads a run file. SchemaError (exit 2) if it is not an idem/run file, holds no grains or no
 // frames, or its datasets disagree in size; IoError if it cannot be opened.
 RunData read_run(const std::string& path);
+// The same checks and fields, without the frames' positions and velocities and the energies
+// (frame_time is read): cheap, to check every input before the work starts.
+RunData read_run_header(const std::string& path);
 
 }  // namespace idem::analysis

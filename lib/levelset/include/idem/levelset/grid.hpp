@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace idem::levelset {
@@ -30,7 +31,7 @@ class Grid {
   // Moves the values out (the grid is left empty). There is no mutable access: the coarse map
   // must always describe the values, so a changed field becomes a new Grid.
   std::vector<float> release_values() {
-    coarse_min_.clear();
+    negative_cells_.clear();
     return std::move(values_);
   }
   bool empty() const { return values_.empty(); }
@@ -51,14 +52,23 @@ class Grid {
   // φ at p and its gradient (of the interpolant; zero outside the grid's box).
   double value_and_gradient(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const;
 
-  // The contact query for a point known to lie inside the box. First the coarse map: the
-  // minimum of φ over the nodes of each block of kBlock³ cells (and its far faces), a small table
-  // that stays in cache; trilinear values are convex combinations of corner values, so a
-  // positive block minimum proves φ > 0 in the whole block and the fine grid is not touched.
-  // Then φ itself and, when φ < 0, its gradient. Returns true when φ < 0.
+  // The contact query for a point known to lie inside the box. First the cell mask: one bit per
+  // cell, set when any of its eight corners has φ < 0. Trilinear values are convex combinations
+  // of the corner values, so a clear bit proves φ ≥ 0 in the whole cell and the fine grid is
+  // not touched; the mask (1/256 of the values' size) stays in cache. Then φ itself and, when
+  // φ < 0, its gradient. Returns true when φ < 0.
   bool inside_query(const Eigen::Vector3d& p, double& phi, Eigen::Vector3d& gradient) const;
 
-  static constexpr int kBlock = 2;
+  // inside_query in two halves, so that a caller can prefetch many cells before interpolating
+  // any (the fine grid is larger than the caches; its loads are the cost of a contact check).
+  // A cell located for point p: offset of its first node, fractions along x, y, z.
+  struct Cell {
+    long offset = -1;  // -1: rejected by the coarse map (φ > 0 there)
+    double t[3] = {0, 0, 0};
+  };
+  Cell locate_and_prefetch(const Eigen::Vector3d& p) const;
+  // φ (and its gradient when φ < 0) in a located cell; true when φ < 0.
+  bool interpolate(const Cell& cell, double& phi, Eigen::Vector3d& gradient) const;
 
  private:
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
@@ -67,9 +77,12 @@ class Grid {
   std::array<int, 3> dims_{0, 0, 0};
   std::vector<float> values_;
   double band_ = 0.0;
-  std::array<int, 3> coarse_dims_{0, 0, 0};
-  std::vector<float> coarse_min_;  // [bz][by][bx]: min φ over the block's nodes
-  void build_coarse();
+  std::vector<std::uint64_t> negative_cells_;  // bit (k·(ny−1) + j)·(nx−1) + i: a corner has φ < 0
+  void build_mask();
+  bool cell_may_be_inside(int i, int j, int k) const {
+    const size_t b = (static_cast<size_t>(k) * (dims_[1] - 1) + j) * (dims_[0] - 1) + i;
+    return (negative_cells_[b >> 6] >> (b & 63)) & 1u;
+  }
 };
 
 }  // namespace idem::levelset

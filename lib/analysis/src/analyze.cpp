@@ -1,0 +1,308 @@
+#include "idem/analysis/analyze.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+#include "figures.hpp"
+#include "idem/analysis/paraview.hpp"
+#include "idem/core/error.hpp"
+#include "idem/core/log.hpp"
+#include "idem/core/progress.hpp"
+#include "idem/core/strings.hpp"
+#include "idem/io/atomic_output.hpp"
+#include "idem/io/tool.hpp"
+
+namespace idem::analysis {
+
+namespace fs = std::filesystem;
+using config::Range;
+
+void AnalyzeOptions::read(config::Section& root) {
+  config::Section s = root.section("analyze", "runout, displacement fits, energies and plots");
+  s.read("deposit_gap", deposit_gap,
+         {"d", Range::positive(), "largest free gap along x between a grain and the deposit behind it (runout)"});
+  s.read("rest_speed", rest_speed,
+         {"m/s", Range::positive(), "deposit grains faster than this at the last frame are reported as still moving"});
+  s.read("energy_rows", energy_rows, {"", Range::at_least(2), "rows per run in energy.csv at most (every k-th sample)"});
+  s.read("trajectory_morphologies", trajectory_morphologies,
+         {"", Range::at_least(0), "runs drawn in trajectories and snapshots (none found: least and most spherical)"});
+  s.read("snapshot_times", snapshot_times,
+         {"s", Range::non_negative(), "snapshot times; empty: the paper's (dry 0, 0.075, 0.175; wet 0.0125, 0.15, 0.3)"});
+  s.read("energy_morphologies", energy_morphologies,
+         {"", Range::at_least(0), "energy curves drawn when a condition has more than 10 runs"});
+  s.read("plots", plots, {"", {}, "write the PNG figures"});
+  s.read("paraview", paraview, {"", {}, "write RUN.xdmf and RUN.paraview.h5 for ParaView"});
+}
+
+namespace {
+
+// A number for the CSV files: shortest faithful text, "nan" when not finite.
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (!std::isfinite(v)) return v > 0 ? "inf" : "-inf";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+// Names for the runs: the file stems, made unique with the parent folder (then a counter).
+std::vector<std::string> run_names(const std::vector<std::string>& paths) {
+  std::vector<std::string> names;
+  std::map<std::string, int> count;
+  for (const auto& p : paths) ++count[fs::path(p).stem().string()];
+  std::set<std::string> used;
+  for (const auto& p : paths) {
+    std::string name = fs::path(p).stem().string();
+    if (count[name] > 1) {
+      const std::string parent = fs::absolute(p).parent_path().filename().string();
+      if (!parent.empty()) name = parent + "_" + name;
+    }
+    std::string unique = name;
+    for (int k = 2; used.count(unique); ++k) unique = cat(name, "_", k);
+    used.insert(unique);
+    names.push_back(unique);
+  }
+  return names;
+}
+
+bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+// Per condition, the runs to draw in the trajectory and snapshot figures: those whose morphology
+// is listed, else the least and the most spherical.
+std::map<std::string, std::vector<size_t>> pick_trajectory_runs(const std::vector<RunData>& headers,
+                                                                const std::vector<int>& morphologies) {
+  std::map<std::string, std::vector<size_t>> out;
+  std::set<std::string> conditions;
+  for (const auto& h : headers) conditions.insert(h.condition);
+  for (const auto& c : conditions) {
+    std::vector<size_t> listed, all;
+    for (size_t i = 0; i < headers.size(); ++i)
+      if (headers[i].condition == c) {
+        all.push_back(i);
+        if (headers[i].morphology > 0 && contains(morphologies, headers[i].morphology)) listed.push_back(i);
+      }
+    auto by_sphericity = [&](size_t a, size_t b) {
+      const double sa = headers[a].mean_sphericity, sb = headers[b].mean_sphericity;
+      if (std::isfinite(sa) != std::isfinite(sb)) return std::isfinite(sa);
+      if (std::isfinite(sa) && sa != sb) return sa < sb;
+      return a < b;
+    };
+    if (listed.empty()) {
+      std::sort(all.begin(), all.end(), by_sphericity);
+      listed.push_back(all.front());
+      if (all.size() > 1) listed.push_back(all.back());
+    }
+    // Drawn in the order of the listed morphologies (M01 before M20), else by sphericity.
+    std::stable_sort(listed.begin(), listed.end(), [&](size_t a, size_t b) {
+      return headers[a].morphology < headers[b].morphology;
+    });
+    out[c] = listed;
+  }
+  return out;
+}
+
+std::vector<double> snapshot_times_for(const std::string& condition, const std::vector<const RunData*>& runs,
+                                       const std::vector<double>& asked) {
+  if (!asked.empty()) return asked;
+  // The paper's fig. 9 times.
+  const std::vector<double> paper = condition == "wet" ? std::vector<double>{0.0125, 0.15, 0.3}
+                                                        : std::vector<double>{0.0, 0.075, 0.175};
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const RunData* r : runs) shortest = std::min(shortest, r->end_time());
+  if (shortest >= paper.back()) return paper;
+  return {0.0, 0.5 * shortest, shortest};
+}
+
+std::string morph_label(const RunSummary& s) {
+  if (!std::isfinite(s.mean_sphericity)) return s.name;
+  return cat(s.name, " (S = ", num(std::round(s.mean_sphericity * 1000) / 1000), ")");
+}
+
+}  // namespace
+
+AnalysisResult analyze(const std::vector<std::string>& paths, const fs::path& results, const AnalyzeOptions& o,
+                       const h5::FileInfo& info) {
+  if (paths.empty()) throw UsageError("no runs given");
+  // Check every input before any work: a wrong file fails fast and nothing is written.
+  const std::vector<std::string> names = run_names(paths);
+  std::vector<RunData> headers;
+  for (size_t k = 0; k < paths.size(); ++k) {
+    headers.push_back(read_run_header(paths[k]));
+    headers.back().name = names[k];
+    if (!(headers.back().g() > 0))
+      log::warn(paths[k], ": gravity is zero; times and energies in units of sqrt(d/g) and m g d are undefined (nan)");
+  }
+  const auto trajectory_runs = pick_trajectory_runs(headers, o.trajectory_morphologies);
+  std::set<size_t> keep;
+  for (const auto& [c, v] : trajectory_runs) keep.insert(v.begin(), v.end());
+
+  std::error_code ec;
+  fs::create_directories(results, ec);
+  if (ec) throw IoError(cat("cannot create the folder '", results.string(), "': ", ec.message()));
+
+  AnalysisResult out;
+  std::map<size_t, RunData> kept;
+  std::vector<figures::EnergyCurve> curves;
+  std::ostringstream energy_csv;
+  energy_csv << "run,condition,morphology,t_star,ex_star,ez_star\n";
+  Progress progress("analysis", static_cast<std::int64_t>(paths.size()), "runs");
+  for (size_t k = 0; k < paths.size(); ++k) {
+    RunData run = read_run(paths[k]);
+    run.name = names[k];
+    const RunSummary s = summarize(run, o.deposit_rule());
+    out.runs.push_back(s);
+    log::info(s.name, " (", s.condition, s.morphology > 0 ? cat(", M", s.morphology) : std::string(), ", S = ",
+              num(s.mean_sphericity), ", t = ",
+              num(s.end_time), " s, ", s.frames, " frames): x_disp = ", num(s.x_disp), " d, z_disp = ", num(s.z_disp),
+              " d, runout = ", num(s.runout), " d (deposit ", s.deposit_grains, " of ", s.grains, " grains",
+              s.detached_grains ? cat(", ", s.detached_grains, " detached") : std::string(), ")");
+    if (s.moving_grains > 0)
+      log::info("  ", s.moving_grains, " deposit grains still move faster than ", num(o.rest_speed),
+                " m/s at t = ", num(s.end_time), " s: the deposit has not settled, the runout is provisional");
+
+    const EnergySeries e = normalised_energy(run);
+    for (size_t i : decimate(e.t_star.size(), static_cast<size_t>(o.energy_rows)))
+      energy_csv << csv_text(s.name) << "," << s.condition << "," << s.morphology << "," << num(e.t_star[i]) << ","
+                 << num(e.ex_star[i]) << "," << num(e.ez_star[i]) << "\n";
+    // For the figure: a few thousand points per curve are plenty for a 1500-pixel-wide plot,
+    // but each kept point is the largest of its stretch, so no peak is lost.
+    figures::EnergyCurve curve;
+    curve.label = morph_label(s);
+    {
+      const size_t target = 3000, n = e.t_star.size(), step = std::max<size_t>(1, n / target);
+      for (size_t a = 0; a < n; a += step) {
+        const size_t b = std::min(n, a + step);
+        double ex = e.ex_star[a], ez = e.ez_star[a];
+        for (size_t i = a; i < b; ++i) {
+          ex = std::max(ex, e.ex_star[i]);
+          ez = std::max(ez, e.ez_star[i]);
+        }
+        curve.series.t_star.push_back(e.t_star[a]);
+        curve.series.ex_star.push_back(ex);
+        curve.series.ez_star.push_back(ez);
+      }
+    }
+    curves.push_back(std::move(curve));
+
+    if (o.paraview) {
+      out.files.push_back(write_paraview_series(run, results, info));
+      out.files.push_back(results / (run.name + ".paraview.h5"));
+    }
+    if (keep.count(k)) kept.emplace(k, std::move(run));
+    progress.advance();
+  }
+  progress.finish();
+
+  // Fits per condition.
+  std::set<std::string> conditions;
+  for (const auto& s : out.runs) conditions.insert(s.condition);
+  for (const auto& c : conditions) {
+    std::vector<double> sph, xd;
+    for (const auto& s : out.runs)
+      if (s.condition == c) {
+        sph.push_back(s.mean_sphericity);
+        xd.push_back(s.x_disp);
+      }
+    const ExponentialFit f = fit_exponential(sph, xd);
+    out.fits[c] = f;
+    const char* paper = c == "wet" ? "alpha = 2.6209, beta = 0.5968" : "alpha = 7.0649, beta = 0.0117";
+    if (f.ok)
+      log::info(c, ": x_disp = beta exp(alpha S) over ", f.points, " runs: alpha = ", num(f.alpha), ", beta = ",
+                num(f.beta), ", r2 = ", num(f.r2), " (log-linear start: alpha = ", num(f.alpha_log), ", beta = ",
+                num(f.beta_log), "; the paper at t = 0.45 s: ", paper, ")");
+    else
+      log::warn(c, ": no fit of x_disp = beta exp(alpha S): ", f.why, "; fit.csv has nan for it");
+  }
+
+  // Tables.
+  std::ostringstream runout;
+  runout << "run,morphology,condition,mean_sphericity,mean_roundness,friction,x_disp,z_disp,runout,"
+            "mean_sphericity_wadell,end_time,mean_diameter,grains,deposit_grains,detached_grains,moving_grains,"
+            "ex_max,ez_max,t_ex_max,t_ez_max,path\n";
+  for (size_t k = 0; k < out.runs.size(); ++k) {
+    const RunSummary& s = out.runs[k];
+    runout << csv_text(s.name) << "," << s.morphology << "," << s.condition << "," << num(s.mean_sphericity) << ","
+           << num(s.mean_roundness) << "," << num(s.friction) << "," << num(s.x_disp) << "," << num(s.z_disp) << ","
+           << num(s.runout) << "," << num(s.mean_sphericity_wadell) << "," << num(s.end_time) << ","
+           << num(s.mean_diameter) << "," << s.grains << "," << s.deposit_grains << "," << s.detached_grains << ","
+           << s.moving_grains << "," << num(s.ex_max) << "," << num(s.ez_max) << "," << num(s.t_ex_max) << ","
+           << num(s.t_ez_max) << "," << csv_text(paths[k]) << "\n";
+  }
+  std::ostringstream fit;
+  fit << "condition,alpha,beta,r2,runs,alpha_loglinear,beta_loglinear\n";
+  for (const auto& [c, f] : out.fits)
+    fit << c << "," << num(f.alpha) << "," << num(f.beta) << "," << num(f.r2) << "," << f.points << ","
+        << num(f.alpha_log) << "," << num(f.beta_log) << "\n";
+  auto write = [&](const std::string& name, const std::string& text) {
+    io::write_text_file(results / name, text);
+    out.files.push_back(results / name);
+  };
+  write("runout.csv", runout.str());
+  write("fit.csv", fit.str());
+  write("energy.csv", energy_csv.str());
+
+  if (o.plots) {
+    auto png = [&](const std::string& name) {
+      out.files.push_back(results / name);
+      return results / name;
+    };
+    for (const auto& c : conditions) {
+      std::vector<const RunData*> runs;
+      for (size_t k : trajectory_runs.at(c)) runs.push_back(&kept.at(k));
+      figures::trajectories(png("trajectories_" + c + ".png"), c, runs, out.runs);
+      figures::snapshots(png("snapshots_" + c + ".png"), c, runs, snapshot_times_for(c, runs, o.snapshot_times));
+      // Energy curves, ordered by sphericity; a long series shows the listed morphologies only.
+      std::vector<size_t> idx;
+      for (size_t k = 0; k < out.runs.size(); ++k)
+        if (out.runs[k].condition == c) idx.push_back(k);
+      if (idx.size() > 10) {
+        std::vector<size_t> listed;
+        for (size_t k : idx)
+          if (contains(o.energy_morphologies, out.runs[k].morphology)) listed.push_back(k);
+        if (!listed.empty()) idx = listed;
+        if (idx.size() > 10) idx.resize(10);
+      }
+      std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) {
+        const double sa = out.runs[a].mean_sphericity, sb = out.runs[b].mean_sphericity;
+        if (std::isfinite(sa) != std::isfinite(sb)) return std::isfinite(sa);  // unknown sphericity last
+        return std::isfinite(sa) && sa < sb;
+      });
+      std::vector<figures::EnergyCurve> shown;
+      for (size_t k : idx)
+        if (!curves[k].series.t_star.empty() && std::isfinite(curves[k].series.t_star.back()))
+          shown.push_back(curves[k]);
+      if (!shown.empty())
+        figures::energy(png("energy_" + c + ".png"), c, shown);
+      else
+        log::warn("energy_", c, ".png is not drawn: no ", c, " run has gravity, so no energy in units of m g d");
+    }
+    bool any_sphericity = false;
+    for (const auto& s : out.runs) any_sphericity = any_sphericity || std::isfinite(s.mean_sphericity);
+    if (any_sphericity) {
+      figures::displacement(png("displacement.png"), out.runs, out.fits);
+      figures::energy_max(png("energy_max.png"), out.runs);
+    } else {
+      log::warn("no run knows its sphericity (scenes, not assemblies): displacement.png and energy_max.png are not drawn");
+    }
+  }
+  log::info("wrote ", out.files.size(), " files to ", results.string(), ": runout.csv, fit.csv, energy.csv",
+            o.plots ? ", plots" : "", o.paraview ? ", ParaView series (.xdmf)" : "");
+  return out;
+}
+
+void run_analyze(const AnalyzeOptions& options, io::Context& ctx) {
+  if (ctx.mpi().rank() != 0) return;
+  analyze(ctx.inputs(), ctx.output(), options, ctx.file_info(kParaviewSchema, kParaviewSchemaVersion));
+}
+
+}  // namespace idem::analysis
