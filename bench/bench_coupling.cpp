@@ -5,23 +5,24 @@
 // drives it. CSV on stdout, the header line with --header; progress on stderr.
 //
 //   bench_coupling settling [--cells "4 6 8"] [--dt-factors "1 0.5"] [--substeps "auto 1000"]
-//                           [--inertia "1"] [--imposition threshold] [--end-time 0.4] [--quick]
+//                           [--inertia "1"] [--imposition threshold] [--end-time 0.2] [--viscosity 5.2e-5] [--quick]
 //                           [--header] [--threads 1]
 //       One sphere settling from rest, the case of CoupledStepSlow.SettlingSphereReachesSchiller
 //       NaumannWithWallCorrection (tests/unit/coupling/test_coupled_step_slow.cpp): d = 1 mm,
-//       ρ_s/ρ_f = 1.5, ν = 1.539e-5 m²/s (Schiller–Naumann Re∞ = 1), a closed box 8 d × 8 d × 16 d,
-//       released at 70 % of its height a fraction of a cell off the grid's symmetry, end-time
-//       seconds (0.4 s = 6 d²/ν). The terminal velocity is the mean of −v_z over the last tenth
+//       ρ_s/ρ_f = 1.5, ν = --viscosity m²/s (5.2e-5: Schiller–Naumann Re∞ = 0.098; 1.539e-5: Re∞ = 1,
+//       where the Stokes wall factor overstates the walls: the test's header), a closed box
+//       8 d × 8 d × 16 d, released at 70 % of its height a fraction of a cell off the grid's
+//       symmetry, end-time seconds. The terminal velocity is the mean of −v_z over the second half
 //       of the run. Reference: Schiller–Naumann's U∞ divided by the Haberman & Sayre wall factor
 //       of a tube of the box's cross-section area (K = 1.299; ±2 % for the shape of the
-//       cross-section, ~3 % for the correlation: the test's header). One row per combination of
+//       cross-section, ~1 % for the correlation at Re 0.1: the test's header). One row per combination of
 //       the lists: fluid cells per diameter; dt factor (the automatic step, CoupledStep::
 //       stable_time_step, times the factor, every step); DEM sub-steps per fluid step ("auto":
 //       the fewest within the DEM's stable step; a number: fixed, which must not exceed the
 //       critical step); and the internal-inertia term (coupling.internal_inertia: 1 rigid, the
 //       default; 2 fluid, Kempe & Fröhlich's face sum; 0 off, with min_density_ratio lowered to 0.4 so that 1.5 is admitted — the
 //       terminal velocity does not depend on that term in the continuum, where it is ρ_f V dv/dt).
-//       --quick: 4 and 6 cells per diameter, factor 1, auto sub-steps, 0.05 s (a check that the
+//       --quick: 4 and 6 cells per diameter, factor 1, auto sub-steps, 0.02 s (a check that the
 //       whole path runs, for CI; its velocities are far from terminal). Columns:
 //         cells_per_diameter,imposition,dt_factor,dem_substeps,fluid_steps,wall_seconds,
 //         seconds_per_step,terminal_velocity,reference_velocity,relative_error,internal_inertia,
@@ -45,7 +46,7 @@
 //                              refused, automatic step, --steps steps. The added mass acts one
 //                              step late (coupled_step.hpp, Stability): the bound is ρ_s/ρ_f ≈
 //                              C_m (0.5 for a sphere, ~0.56 discretely at 8 cells/d).
-//         density_ratio_guard  the same at 0.6 with the default min_density_ratio (0.75): the
+//         density_ratio_guard  the same at 0.6 with the default min_density_ratio (0.95): the
 //                              constructor's refusal.
 //         fluid_cfl            a sphere held in place (fixed) in a stream of 0.2 m/s along a
 //                              periodic x (Re 200), fluid.cfl = each of --cfl (0.5 … 1.7, the
@@ -177,7 +178,9 @@ int cmd_settling(const Args& a) {
   const auto cells_list = a.list("cells", quick ? "4 6" : "4 6 8");
   const auto factors = a.list("dt-factors", quick ? "1" : "1 0.5");
   const auto inertia_list = a.list("inertia", "1");
-  const double end_time = a.num("end-time", quick ? 0.05 : 0.4);
+  const double end_time = a.num("end-time", quick ? 0.02 : 0.2);
+  const double nu = a.num("viscosity", 5.2e-5);
+  if (!(nu > 0)) throw UsageError(cat("--viscosity: expected a positive kinematic viscosity (m²/s), got ", nu));
   std::vector<std::string> substeps;
   {
     std::string s = a.str("substeps", quick ? "auto" : "auto 1000");
@@ -195,7 +198,7 @@ int cmd_settling(const Args& a) {
         "cells_per_diameter,imposition,dt_factor,dem_substeps,fluid_steps,wall_seconds,seconds_per_step,"
         "terminal_velocity,reference_velocity,relative_error,internal_inertia,reynolds,drift,mean_dem_substeps,cells,"
         "status\n");
-  const double ratio = 1.5, nu = 1.539e-5;
+  const double ratio = 1.5;
   const Eigen::Vector3d box_d(8, 8, 16);
   const double u_inf = coupling::schiller_naumann_terminal(kD, ratio, nu, 9.81);
   const double reference = u_inf / coupling::haberman_sayre(kD * std::sqrt(kPi) / (2 * box_d.x() * kD));
@@ -237,7 +240,7 @@ int cmd_settling(const Args& a) {
           double sum = 0, at80 = NAN;
           int count = 0;
           for (std::size_t i = 0; i < v.size(); ++i) {
-            if (t[i] >= 0.9 * end_time) {
+            if (t[i] >= 0.5 * end_time) {
               sum += v[i];
               ++count;
             }

@@ -3,21 +3,21 @@
 # and columns in bench/bench_coupling.cpp). Writes into OUT_DIR (default out/bench), each file
 # under a .part name first and renamed when complete:
 #
-#   coupling_settling.csv   one sphere settling (d = 1 mm, ρ_s/ρ_f = 1.5, Schiller–Naumann Re 1,
-#                           box 8 × 8 × 16 d, 0.4 s) against Schiller–Naumann with the Haberman &
+#   coupling_settling.csv   one sphere settling (d = 1 mm, ρ_s/ρ_f = 1.5, Schiller–Naumann Re 0.1,
+#                           box 8 × 8 × 16 d, 0.2 s) against Schiller–Naumann with the Haberman &
 #                           Sayre wall factor: fluid cells per diameter × the automatic step's
 #                           factor, then fixed DEM sub-steps, then the internal-inertia term off
 #   coupling_stress.csv     every knob pushed past its limit (density ratio, fluid CFL, step
 #                           multiples, DEM step beyond its critical one): each failure must be a
 #                           caught self-check, never a silent NaN
 #
-# Variables: BIN (built tools, default build/bin), THREADS (1), END_TIME (0.4 s), CELLS ("4 6 8":
-# the main sweep; 12 cells per diameter costs ~20 min a row on one core), DT_FACTORS ("1 0.5"),
+# Variables: BIN (built tools, default build/bin), THREADS (1), END_TIME (0.2 s), CELLS ("4 6 8":
+# the main sweep; 12 cells per diameter costs ~20 min a row on one core), VISCOSITY (5.2e-5 m²/s), DT_FACTORS ("1 0.5"),
 # SUBSTEP_CELLS ("4": where the fixed sub-step count runs), FIXED_SUBSTEPS (1000), INERTIA_CELLS
 # ("4 8": where the run without the internal-inertia term runs), STRESS_STEPS (200), QUICK=1 (a
 # CI-size run: bench_coupling settling --quick and a short stress), PARTS ("settling stress").
 #
-# The settling rows cost about 15 min on one core (8 cells per diameter: ~2400 steps of ~0.08 s
+# The settling rows cost about 20 min on one core (8 cells per diameter: ~4000 steps of ~0.06 s
 # at the automatic step, twice that at half of it), the stress about 1.5 min. Timings on a shared
 # machine are noisy: compare rows from one run only.
 set -euo pipefail
@@ -26,7 +26,8 @@ ROOT=$(cd "$HERE/.." && pwd)
 BIN=${BIN:-$ROOT/build/bin}
 OUT=${1:-$ROOT/out/bench}
 THREADS=${THREADS:-1}
-END_TIME=${END_TIME:-0.4}
+END_TIME=${END_TIME:-0.2}
+VISCOSITY=${VISCOSITY:-5.2e-5}
 CELLS=${CELLS:-"4 6 8"}
 DT_FACTORS=${DT_FACTORS:-"1 0.5"}
 SUBSTEP_CELLS=${SUBSTEP_CELLS:-"4"}
@@ -48,13 +49,13 @@ if want settling; then
   else
     log "settling: cells per diameter $CELLS x dt factors $DT_FACTORS (long)"
     "$BIN/bench_coupling" settling --cells "$CELLS" --dt-factors "$DT_FACTORS" --substeps auto \
-      --end-time "$END_TIME" --header --threads "$THREADS" > "$P"
+      --end-time "$END_TIME" --viscosity "$VISCOSITY" --header --threads "$THREADS" > "$P"
     log "settling: $FIXED_SUBSTEPS fixed DEM sub-steps at $SUBSTEP_CELLS cells per diameter"
     "$BIN/bench_coupling" settling --cells "$SUBSTEP_CELLS" --dt-factors 1 --substeps "$FIXED_SUBSTEPS" \
-      --end-time "$END_TIME" --threads "$THREADS" >> "$P"
+      --end-time "$END_TIME" --viscosity "$VISCOSITY" --threads "$THREADS" >> "$P"
     log "settling: without the internal-inertia term at $INERTIA_CELLS cells per diameter"
     "$BIN/bench_coupling" settling --cells "$INERTIA_CELLS" --dt-factors 1 --substeps auto --inertia 0 \
-      --end-time "$END_TIME" --threads "$THREADS" >> "$P"
+      --end-time "$END_TIME" --viscosity "$VISCOSITY" --threads "$THREADS" >> "$P"
   fi
   mv "$P" "$OUT/coupling_settling.csv"
   log "wrote $OUT/coupling_settling.csv"

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "idem/core/error.hpp"
@@ -37,9 +38,12 @@ void CouplingOptions::read(Section& root) {
   std::string rule = imposition_name(imposition);
   s.read_choice("imposition", rule, {"threshold", "interpolated", "blend"},
                 {"", Range::any(), "interpolated: rigid inside, linear reconstruction from the surface outside; "
-                                   "threshold: faces at least half solid move with the grain; blend: every covered "
+                                   "threshold: faces at least `threshold` solid move with the grain; blend: every covered "
                                    "face by its solid fraction (grows the grain by up to h/2 over many steps)"});
   imposition = parse_imposition(rule, s.child_path("imposition"));
+  s.read("threshold", threshold,
+         {"", Range::open_closed(0, 1), "imposition threshold: faces whose control volume is at least this solid move "
+                                        "with the grain (0.15: drag and torque within 3 % at 4 and 8 cells per d)"});
   s.read("forcing_iterations", forcing_iterations,
          {"", Range::closed(1, 10), "imposition and projection passes per RK stage (2 or more: multi-direct forcing)"});
   std::string inertia = internal_inertia == InternalInertia::kRigid   ? "rigid"
@@ -96,6 +100,8 @@ void CouplingOptions::check() const {
     throw ConfigError(cat("coupling.dem_substeps must be in [1, 1e6], got ", *dem_substeps));
   if (forcing_iterations < 1 || forcing_iterations > 10)
     throw ConfigError(cat("coupling.forcing_iterations must be in [1, 10], got ", forcing_iterations));
+  if (!(threshold > 0 && threshold <= 1))
+    throw ConfigError(cat("coupling.threshold must be in (0, 1], got ", threshold));
   if (!(grain_courant > 0 && grain_courant <= 1))
     throw ConfigError(cat("coupling.grain_courant must be in (0, 1] cells, got ", grain_courant));
   if (!(grain_courant_limit > 0) || !std::isfinite(grain_courant_limit))
@@ -229,7 +235,8 @@ void CoupledStep::init(const dem::DemSettings& dem) {
       if (pass > 0) solver.project();
       const std::vector<MomentumExchange> ex = options_.imposition == Imposition::kInterpolated
                                                    ? interpolated_.impose(system_, solver)
-                                                   : impose_rigid_velocity(coverage_, system_, solver, options_.imposition);
+                                                   : impose_rigid_velocity(coverage_, system_, solver, options_.imposition,
+                                                                           options_.threshold);
       for (std::size_t g = 0; g < ex.size(); ++g) {
         stage_exchange_[g].momentum += ex[g].momentum;
         stage_exchange_[g].angular_momentum += ex[g].angular_momentum;
@@ -303,13 +310,31 @@ void CoupledStep::fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::ve
     const Eigen::Vector3d& centre = system_.grains[g].position;
     for (const FaceFraction& f : coverage_.grain(g).faces) {
       const double w = imposition_weight(options_.imposition, f.fraction,
-                                         coverage_.face_sum(f.axis, f.face[0], f.face[1], f.face[2]));
+                                         coverage_.face_sum(f.axis, f.face[0], f.face[1], f.face[2]), options_.threshold);
       Eigen::Vector3d e = Eigen::Vector3d::Zero();
       e[f.axis] = w * volume * solver_->velocity(f.axis)(f.face[0], f.face[1], f.face[2]);
       momentum[g] += e;
       angular[g] += (face_position(grid, f.axis, f.face) - centre).cross(e);
     }
   }
+}
+
+HydrodynamicLoad CoupledStep::held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw) const {
+  const cfd::Grid& grid = coverage_.grid();
+  const double volume = grid.cell_volume();
+  const Eigen::Vector3d& centre = system_.grains[g].position;
+  HydrodynamicLoad out;  // force: momentum (m⁴/s, per unit ρ_f); torque: its moment
+  for (const FaceFraction& f : coverage_.grain(g).faces) {
+    const double w = imposition_weight(options_.imposition, f.fraction,
+                                       coverage_.face_sum(f.axis, f.face[0], f.face[1], f.face[2]), options_.threshold);
+    if (w == 0) continue;
+    const Eigen::Vector3d r = face_position(grid, f.axis, f.face) - centre;
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+    e[f.axis] = w * volume * (dv + dw.cross(r))[f.axis];
+    out.force += e;
+    out.torque += r.cross(e);
+  }
+  return out;
 }
 
 CoupledStepInfo CoupledStep::advance_fluid(double dt) {
@@ -345,7 +370,7 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
     stage_exchange_.assign(system_.grains.size(), MomentumExchange{});
     info.fluid = solver_->step(dt);
     if (fluid_form) fluid_momentum(p1, l1);
-    // The rigid form: each grain's velocity and angular momentum now against the last step's.
+    // The rigid form: each grain's velocity and angular velocity now against the last step's.
     const std::size_t n = system_.grains.size();
     std::vector<Eigen::Vector3d> v_now, l_now;
     if (rigid_form) {
@@ -353,7 +378,7 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
       l_now.resize(n);
       for (std::size_t g = 0; g < n; ++g) {
         v_now[g] = system_.grains[g].velocity;
-        l_now[g] = system_.grains[g].rotation * system_.grains[g].body_momentum;
+        l_now[g] = system_.grains[g].angular_velocity;
       }
     }
     const bool have_last = rigid_form && last_velocity_.size() == n && last_dt_ > 0;
@@ -369,9 +394,9 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
         load.inertia.force = rho_f * (p1[g] - p0[g]) / dt;
         load.inertia.torque = rho_f * (l1[g] - l0[g]) / dt;
       } else if (have_last && !grain.fixed) {
-        const double fluid_mass = rho_f * system_.shapes[grain.shape].volume;  // ρ_f V
-        load.inertia.force = fluid_mass * (v_now[g] - last_velocity_[g]) / last_dt_;
-        load.inertia.torque = (fluid_mass / grain.mass) * (l_now[g] - last_angular_momentum_[g]) / last_dt_;
+        const HydrodynamicLoad held = held_momentum(g, v_now[g] - last_velocity_[g], l_now[g] - last_angular_velocity_[g]);
+        load.inertia.force = rho_f * held.force / last_dt_;
+        load.inertia.torque = rho_f * held.torque / last_dt_;
       }
       // (ρ_f V) g, the same product as the weight m g = (ρ_s V) g, so that they cancel exactly
       // when ρ_s = ρ_f.
@@ -394,7 +419,7 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
     }
     if (rigid_form) {
       last_velocity_ = std::move(v_now);
-      last_angular_momentum_ = std::move(l_now);
+      last_angular_velocity_ = std::move(l_now);
       last_dt_ = dt;
     }
     info.seconds_fluid = timer.seconds();

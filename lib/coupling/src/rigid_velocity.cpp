@@ -62,7 +62,8 @@ void check_same_grid(const cfd::Grid& a, const cfd::Grid& b) {
 }
 
 std::vector<MomentumExchange> impose_rigid_velocity(const SolidCoverage& coverage, const dem::System& system,
-                                                    const FaceVelocities& u, double density, Imposition rule) {
+                                                    const FaceVelocities& u, double density, Imposition rule,
+                                                    double threshold) {
   if (rule == Imposition::kInterpolated)
     throw ConfigError("coupling: the interpolated imposition needs the grains' level sets at the faces: use "
                       "InterpolatedImposition (interpolated_velocity.hpp)");
@@ -70,6 +71,8 @@ std::vector<MomentumExchange> impose_rigid_velocity(const SolidCoverage& coverag
   check_grains(coverage, system);
   if (!(density > 0) || !std::isfinite(density))
     throw ConfigError(cat("coupling: the fluid density must be > 0 kg/m³, got ", density));
+  if (!(threshold > 0 && threshold <= 1))
+    throw ConfigError(cat("coupling: the imposition threshold must be in (0, 1], got ", threshold));
   const cfd::Grid& grid = coverage.grid();
   const double volume = grid.cell_volume();
   const std::size_t count = system.grains.size();
@@ -96,7 +99,8 @@ std::vector<MomentumExchange> impose_rigid_velocity(const SolidCoverage& coverag
                                    " (not finite) before the rigid-body velocity is imposed"));
         const Eigen::Vector3d x = face_position(grid, f.axis, f.face);
         const double up = rigid_velocity(grain, x)[f.axis];
-        const double w = imposition_weight(rule, f.fraction, coverage.face_sum(f.axis, f.face[0], f.face[1], f.face[2]));
+        const double w =
+            imposition_weight(rule, f.fraction, coverage.face_sum(f.axis, f.face[0], f.face[1], f.face[2]), threshold);
         const double d = w * (up - before);
         inc[m] = d;
         Eigen::Vector3d e = Eigen::Vector3d::Zero();
@@ -118,10 +122,10 @@ std::vector<MomentumExchange> impose_rigid_velocity(const SolidCoverage& coverag
 }
 
 std::vector<MomentumExchange> impose_rigid_velocity(const SolidCoverage& coverage, const dem::System& system,
-                                                    cfd::FluidSolver& solver, Imposition rule) {
+                                                    cfd::FluidSolver& solver, Imposition rule, double threshold) {
   check_same_grid(coverage.grid(), solver.grid());
   return impose_rigid_velocity(coverage, system, {&solver.velocity(0), &solver.velocity(1), &solver.velocity(2)},
-                               solver.options().density, rule);
+                               solver.options().density, rule, threshold);
 }
 
 }  // namespace idem::coupling

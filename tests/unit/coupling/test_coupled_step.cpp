@@ -74,14 +74,16 @@ TEST(CoupledStep, NeutrallyBuoyantSphereStaysPut) {
 // explicit coupling applies the added mass one step late; the transient decays as
 // (−C_m ρ_f/ρ_s)^n, below 1e-3 after 8 steps even at ρ_s/ρ_f = 1.1 (0.45^8 = 2e-3 of the first
 // step's 10 % excess), so a is measured as the mean acceleration over steps 8 … 20.
-// The discrete body is the staircase of MAC faces at least half solid (Imposition::kThreshold),
-// whose added mass carries an O(h/d) error: CoupledStep.AddedMassConvergesWithResolution
-// measures C_m = 0.62, 0.56, 0.54 at 4, 8, 16 cells per diameter. At 8 cells per diameter that
-// is −1.9 % on a at ρ_s/ρ_f = 2.5 and −2.9 % at 1.5, inside the 3 % asserted here, which tells
-// C_m = 0.5 from no added mass (+20 %, +33 %) and from the lagged exchange without the
-// internal-fluid term (C_m + 1: −14 %, −20 %). At 1.1 the added mass is 45 % of the inertia and
-// the same C_m error is −3.6 % on a (measured −3.3 %): there the test asserts that the scheme is
-// stable and that the inferred C_m is within the staircase's first-order error h/d of 0.5.
+// The discrete body is the staircase of MAC faces at least 0.15 solid (Imposition::kThreshold,
+// coupling.threshold), which reaches a little past the surface, so its added mass is larger:
+// CoupledStep.AddedMassConvergesWithResolution measures C_m = 0.93, 0.70, 0.60 at 4, 8, 16 cells
+// per diameter, an error of 1.5–1.7 h/d (with threshold ½: 0.62, 0.56, 0.54). At 8 cells per
+// diameter that is −6 % on a at ρ_s/ρ_f = 2.5, −9 % at 1.5 and −11 % at 1.1. What this test
+// asserts, at every ratio, is that the added mass is there and of its size within the
+// staircase's first-order error, |C_m − ½| < 2 h/d (0.25 here), which tells C_m = ½ from no added
+// mass (C_m = 0) and from the lagged exchange without the internal-fluid term (C_m + 1), and that
+// the explicit scheme is stable (the last steps' acceleration is the window's). That C_m tends
+// to ½ is the next test's.
 TEST(CoupledStep, DenseSphereStartsWithTheAddedMassAcceleration) {
   for (double ratio : {2.5, 1.5, 1.1}) {
     SphereInBox scene;
@@ -104,13 +106,9 @@ TEST(CoupledStep, DenseSphereStartsWithTheAddedMassAcceleration) {
                 "(C_m %.4f); without added mass %.5f; |v_xy|/|v_z| = %.1e\n",
                 ratio, measured, v[1] / dt, expected, measured / expected - 1, added_mass, -(1 - r) * 9.81,
                 std::hypot(lateral.x(), lateral.y()) / std::abs(lateral.z()));
-    if (ratio > 1.2) {
-      EXPECT_NEAR(measured / expected, 1.0, 0.03) << "density ratio " << ratio;
-    } else {
-      // Stable: the last steps' accelerations agree with the window's mean.
-      EXPECT_NEAR((v[20] - v[19]) / dt / measured, 1.0, 0.01);
-      EXPECT_NEAR(added_mass, 0.5, 0.5 / scene.cells_per_diameter) << "density ratio " << ratio;
-    }
+    // Stable: the last steps' accelerations agree with the window's mean.
+    EXPECT_NEAR((v[20] - v[19]) / dt / measured, 1.0, 0.01) << "density ratio " << ratio;
+    EXPECT_NEAR(added_mass, 0.5, 2.0 / scene.cells_per_diameter) << "density ratio " << ratio;
     EXPECT_LT(std::hypot(lateral.x(), lateral.y()), 0.01 * std::abs(lateral.z()));
   }
 }
@@ -330,7 +328,7 @@ TEST(CoupledStep, RefusesInconsistentInput) {
   near_one.density_ratio = 1.5;
   CouplingOptions no_inertia;
   no_inertia.internal_inertia = CouplingOptions::InternalInertia::kOff;
-  EXPECT_NE(message(near_one.system(), scene.fluid(), no_inertia).find("below 1.75"), std::string::npos);
+  EXPECT_NE(message(near_one.system(), scene.fluid(), no_inertia).find("below 1.95"), std::string::npos);
   EXPECT_EQ(message(near_one.system(), scene.fluid(), {}), "(no error)");
   dem::System fixed = light.system();
   fixed.grains[0].fixed = true;  // a support: never moves, so no added-mass lag

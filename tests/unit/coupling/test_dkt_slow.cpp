@@ -80,6 +80,15 @@
 //            passes. 335 steps, 23 s. (0.50 cm gap: contact 0.222 s, peak −17.3 cm/s.) Measured
 //            with the test's own ρ_f V Δv/Δt added to the load; the library's rigid form now
 //            computes the same (and its moment).
+//   Those three runs used coupling.threshold ½. With the default 0.15 (coupled_step.hpp: the
+//   Stokes drag and a spinning sphere's torque then within 3 %, the added mass 0.70 instead of
+//   ½ at 8 cells/d) the spheres start slower, as "off" did, by less: at ρ_s/ρ_f = 1.01 the
+//   inertia m + C_m ρ_f V is 13 % larger, and at 0.1 s, before they interact, both are 13 %
+//   below the reference. Follower peak −15.5 cm/s at 0.181 s (−14.4 %), first contact 0.191 s
+//   (+0.031 s: FAILS the ±0.016 s), leader before it −13.9 cm/s (+9.3 %); 314 steps, 23 s. With
+//   0.25: −16.1 cm/s (−11.1 %), contact +0.031 s, leader +2.7 %; with ½: −16.1 (−11.3 %),
+//   −0.001 s, −0.8 %. The kiss time measures the added mass of a nearly neutral sphere, which
+//   the threshold that makes the viscous drag right gets 40 % too large (issue 7).
 //   No run tumbles by 0.25 s: the pair still touches and drifts sideways (0.03–0.14 cm), where
 //   the reference has them side by side at 0.249 s.
 #include <gtest/gtest.h>

@@ -36,9 +36,10 @@
 //                                        ∮ u (u_p·n) dA that a moving Ω_p adds vanishes for a rigid
 //                                        velocity field (∫ ∇·(u_p u_p) dV = ∫ ω×(ω×r) dV = 0 about
 //                                        the centre of mass)
-//              (that is internal_inertia: fluid; the default, rigid, takes the fluid inside as moving
-//              with the grain, ρ_f V Δv/Δt from the grain's own velocity change over the last step,
-//              because the face sum fails at Re of the hundreds: CouplingOptions::internal_inertia)
+//              (that is internal_inertia: fluid; the default, rigid, takes the fluid the imposition
+//              holds as moving with the grain: ρ_f Σ_faces w_g,f V_cell (Δv + Δω × r_f)·e_a(f)
+//              e_a(f) / Δt from the grain's own velocity change over the last step, because the
+//              face sum fails at Re of the hundreds: CouplingOptions::internal_inertia)
 //   buoyancy   −ρ_f V g                  with V = Shape::volume, the volume the grain's mass
 //                                        m = ρ_s V comes from (dem::System::assign_mass_properties)
 //
@@ -64,21 +65,26 @@
 // checks that no grain's surface moves more than grain_courant_limit cells in one fluid step and
 // that no hydrodynamic force exceeds max_load_ratio times the grain's weight: a growing
 // oscillation trips one of them (the automatic step shrinks with the grain's speed, so the second
-// is the one that fires when the step is automatic). The bound holds for the default
-// Imposition::kThreshold, whose discrete C_m is 0.62, 0.56, 0.54 at 4, 8, 16 cells per diameter;
-// measured on a sphere at 8 cells per diameter over 60 steps with the face-sum inertia, it is
+// is the one that fires when the step is automatic). The bound holds for Imposition::kThreshold,
+// whose discrete C_m is 0.93, 0.70, 0.60 at 4, 8, 16 cells per diameter with the default
+// threshold 0.15 (0.62, 0.56, 0.54 with ½). With ½, measured on a sphere at 8 cells per diameter
+// over 60 steps with the face-sum inertia, it is
 // stable at ρ_s/ρ_f = 0.5 and diverges at 0.45 (without the inertia term it is still bounded at
-// 1.4); with the default rigid form, over 200 steps (bench_coupling stress), stable at 0.6 and
-// stopped by the load check at 0.5 (step 96) — the guard min_density_ratio is 0.75. kBlend and
+// 1.4); with the rigid form, over 200 steps (bench_coupling stress), stable at 0.6 and stopped by
+// the load check at 0.5 (step 96). With the default threshold 0.15 and the rigid form: stable at
+// 0.8, stopped at 0.6 (step 13); the guard min_density_ratio is 0.95, above the discrete C_m at
+// 4 cells per diameter. kBlend and
 // kInterpolated hold fluid outside the surface and act with C_m ≈ 1.3 (blend, growing with the
 // steps) and 1.3–2.2 (interpolated, 8 and 4 cells per diameter), which moves the bound up with
 // them: the interpolated sphere at ρ_s/ρ_f = 1.5 blows up at 4 cells per diameter.
 //
-// Accuracy (one sphere, 8 cells per diameter; the table in rigid_velocity.hpp): the staircase
-// gives the initial acceleration within 2–3 %, but its no-slip sits half a cell inside the
-// surface, so the torque of a spinning sphere is 20 % low and the settling velocity at Re ≈ 1 is
-// 26 % high; the torque converges at first order in h/d (0.65, 0.80, 0.90 at 4, 8, 16 cells per
-// diameter), the settling velocity too (1.45, 1.26 at 4, 8). With Crank–Nicolson diffusion at diffusion
+// Accuracy (one sphere; the table in rigid_velocity.hpp): the staircase of faces at least half
+// solid gives the initial acceleration within 2–3 %, but its no-slip sits about a quarter cell
+// inside the surface, so the torque of a spinning sphere is 20 % low at 8 cells per diameter and
+// the Stokes drag 10 % low, both converging at first order in h/d (torque 0.65, 0.80, 0.90 at 4,
+// 8, 16 cells per diameter). The default threshold 0.15 (CouplingOptions::threshold) puts it at
+// the surface: drag and torque within 3 % at 4 and 8 cells per diameter, at the price of an added
+// mass 40 % high at 8 (the initial acceleration 6 % low at ρ_s/ρ_f = 2.5). With Crank–Nicolson diffusion at diffusion
 // numbers of order 2 the implicit solve also relaxes the imposed velocity within each stage (the
 // constraint acts after it): the spinning sphere's torque falls from 0.80 to 0.68 of Stokes'.
 // Validations therefore run the fluid's diffusion explicitly.
@@ -115,6 +121,18 @@ struct CouplingOptions {
   // below its automatic stable step (simulate.safety × 2/ω, dem/timestep.hpp).
   std::optional<int> dem_substeps;
   Imposition imposition = Imposition::kThreshold;  // partly covered faces (rigid_velocity.hpp)
+  // kThreshold: a face moves with the grain when its control volume is at least this solid
+  // (rigid_velocity.hpp). ½ (the face centre inside) leaves the staircase's no-slip about a
+  // quarter cell inside the surface: drag and torque 10 % and 20 % low at 8 cells per diameter.
+  // 0.15 is calibrated, as Breugem (2012, J. Comput. Phys. 231, 4469) calibrated his retraction
+  // of the forcing points, on one case, the Stokes drag of a periodic array of spheres (Hasimoto
+  // 1959) at 8 cells per diameter: 0.906 (½), 0.948 (0.3), 0.967 (0.25), 1.001 (0.15) of it.
+  // Checked where it was not fitted (test_coupled_step_slow.cpp): the same drag at 4 cells per
+  // diameter 0.988; a spinning sphere's torque 1.015, 1.026 of Stokes' at 4, 8; the settling
+  // velocity at Re 0.1 in a closed duct +3.8 % (4). What it costs: the fluid held rigid reaches
+  // past the surface, so the added mass is larger, C_m = 0.93, 0.70, 0.60 at 4, 8, 16 cells per
+  // diameter against ½ (0.62, 0.56, 0.54 with ½), which moves the stability bound with it.
+  double threshold = 0.15;
   // Imposition and projection passes per RK stage (≥ 2: multi-direct forcing, Luo et al. 2007).
   // Measured at 8 cells per diameter with 3 passes: the blend's settling error falls (4 cells per
   // diameter: +19 % → +6 %) but its added mass and torque grow (C_m 1.43, torque 1.12); the
@@ -140,7 +158,7 @@ struct CouplingOptions {
   double response_fraction = 0.1;    // automatic Δt: at most this fraction of the viscous response
                                      // time τ_p = (ρ_s/ρ_f + ½) d²/(18 ν) (the drag is explicit)
   double grain_courant_limit = 1.0;  // NumericalError when a grain's surface moves more in one step
-  double min_density_ratio = 0.75;   // ρ_s/ρ_f below this (plus 1 without the inertia term): refused
+  double min_density_ratio = 0.95;   // ρ_s/ρ_f below this (plus 1 without the inertia term): refused
   double max_load_ratio = 1e4;       // NumericalError when |F_hydro| exceeds this × the grain's weight m|g|
   SolidFractionOptions solid_fraction;
   // Wet runs (wet_run.hpp): seconds between fluid snapshots in the run file (nullopt: the
@@ -250,6 +268,9 @@ class CoupledStep {
  private:
   void init(const dem::DemSettings& dem);
   void check_grains_in_box() const;
+  // The momentum per unit ρ_f (force) and its moment (torque) that a rigid velocity change dv,
+  // dw of grain g gives the faces the imposition holds for it (InternalInertia::kRigid).
+  HydrodynamicLoad held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw) const;
   // I and its moment for every grain from the solver's current velocity, on the current coverage.
   void fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::vector<Eigen::Vector3d>& angular) const;
   double max_grain_courant(double dt, std::size_t* grain) const;
@@ -267,9 +288,9 @@ class CoupledStep {
   double dem_dt_max_ = 0, dem_critical_ = 0;
   bool force_dem_step_ = false;
   double h_min_ = 0;
-  // The grains' velocities and lab angular momenta at the start of the last fluid step, and its
+  // The grains' velocities and angular velocities at the start of the last fluid step, and its
   // length (InternalInertia::kRigid).
-  std::vector<Eigen::Vector3d> last_velocity_, last_angular_momentum_;
+  std::vector<Eigen::Vector3d> last_velocity_, last_angular_velocity_;
   double last_dt_ = 0;
   double time_ = 0;
   std::int64_t steps_ = 0;

@@ -18,25 +18,30 @@
 // partly covered face towards u_p, so over many stages the fluid held rigid grows towards every
 // face with α > 0 (by how much depends on the time step: the fluid's own update pulls the face
 // back by O(Δt) each stage). Imposition::kThreshold is the staircase that avoids it: a face takes
-// the rigid velocity when its control volume is at least half solid (Σ_g' α_g' ≥ ½; for a smooth
-// surface, when the face centre lies inside), as
-//   w_g = α_g / Σ_g' α_g'  if Σ_g' α_g' ≥ ½,  else 0,
-// and keeps û otherwise: the fluid held rigid is the union of the faces inside the surface, in
-// any number of stages. Imposition::kInterpolated (interpolated_velocity.hpp) reconstructs the
+// the rigid velocity when its control volume is at least t solid (Σ_g' α_g' ≥ t; with t = ½ for
+// a smooth surface when the face centre lies inside), as
+//   w_g = α_g / Σ_g' α_g'  if Σ_g' α_g' ≥ t,  else 0,
+// and keeps û otherwise: the fluid held rigid is the same union of faces in any number of
+// stages. t is CouplingOptions::threshold, 0.15 by default (coupled_step.hpp says why). Imposition::kInterpolated (interpolated_velocity.hpp) reconstructs the
 // fluid velocity linearly from the surface instead. What each gives for one sphere at 8 cells per
 // diameter (tests/unit/coupling/test_coupled_step*.cpp; C_m from the initial acceleration, the
 // torque of a sphere spinning at Re 0.1 against 8πμa³Ω, the settling velocity at Re ≈ 1 against
 // Schiller–Naumann with the Haberman–Sayre wall factor):
-//                      C_m (0.507 in the box)   torque / Stokes   settling velocity / reference
-//   kThreshold         0.56                     0.80              1.26
-//   kBlend             1.28 and growing         1.00 (Δt 2.5 ms)  1.15
-//   kInterpolated      1.28                     1.07              1.10 (unstable at 4 cells per d)
-// The staircase's no-slip sits at the last rigid face, half a cell inside the surface on average,
-// hence its low torque and drag; the rules that hold fluid outside the surface move too much of
-// it when the grain accelerates, which also makes the explicit coupling's added-mass lag
-// unstable already near ρ_s/ρ_f ≈ C_m ≈ 1.3 (coupled_step.hpp). None is right at 8 cells per
-// diameter; the staircase converges at first order in h/d and is the one stable at the density
-// ratios the coupling must handle.
+//                      C_m (0.507 in the box)   torque / Stokes   periodic-array drag / Hasimoto
+//   kThreshold, t = ½  0.56                     0.80              0.906 (4 cells per d: 0.81)
+//   kThreshold, 0.15   0.70                     1.026             1.001 (4 cells per d: 0.988)
+//   kBlend             1.28 and growing         1.00 (Δt 2.5 ms)
+//   kInterpolated      1.28                     1.07              (unstable at 4 cells per d)
+// (The settling velocity at Re ≈ 1 in a closed duct once stood in the last column: 1.26, 1.15,
+// 1.10 of Schiller–Naumann with Haberman & Sayre's Stokes wall factor; at that Re the walls lie
+// beyond the Oseen length and the factor overstates them, test_coupled_step_slow.cpp.)
+// With t = ½ the staircase's no-slip sits about a quarter cell inside the surface, hence its low
+// torque and drag; 0.15 puts it at the surface for the tangential flow, and the impermeable
+// boundary a little outside it, hence the larger added mass. The blend and the reconstruction
+// hold fluid outside the surface that moves with the grain at every stage, which makes the
+// explicit coupling's added-mass lag unstable already near ρ_s/ρ_f ≈ C_m ≈ 1.3
+// (coupled_step.hpp); the staircase converges at first order in h/d and is the one stable at the
+// density ratios the coupling must handle.
 //
 // Eq. 22's force density on the fluid is f = ρ (u − û)/Δt. What each grain gives the fluid,
 //   ΔP_g = ρ V Σ_f w_g,f (u_p,g − û)_f e_a(f),    ΔL_g = ρ V Σ_f (x_f − x_c) × e_a(f) w_g,f (u_p,g − û)_f,
@@ -75,7 +80,7 @@ using ConstFaceVelocities = std::array<const cfd::Field*, 3>;
 // How a partly covered face takes the rigid velocity (see above).
 enum class Imposition {
   kBlend,      // u = û + Σ_g w_g (u_p,g − û), w_g = α_g / max(1, Σ α)
-  kThreshold,  // the same with w_g = α_g / Σ α where Σ α ≥ ½, else untouched
+  kThreshold,  // the same with w_g = α_g / Σ α where Σ α ≥ t (threshold), else untouched
   kInterpolated,  // sharp interface: rigid inside, linear reconstruction outside
                   // (interpolated_velocity.hpp; impose_rigid_velocity refuses it)
 };
@@ -83,9 +88,10 @@ const char* imposition_name(Imposition rule);  // "blend", "threshold", "interpo
 // The rule named `name`; ConfigError listing the valid names (and the closest) otherwise.
 Imposition parse_imposition(const std::string& name, const std::string& where);
 // Grain g's weight w_g at a face where its fraction is `fraction` and all grains' sum is `sum`
-// (kInterpolated: the grain's share of the face's control volume, as kBlend).
-inline double imposition_weight(Imposition rule, double fraction, double sum) {
-  if (rule == Imposition::kThreshold) return sum >= 0.5 ? fraction / sum : 0.0;
+// (kInterpolated: the grain's share of the face's control volume, as kBlend); kThreshold holds
+// the faces whose control volume is at least `threshold` solid (½ above; CouplingOptions).
+inline double imposition_weight(Imposition rule, double fraction, double sum, double threshold = 0.5) {
+  if (rule == Imposition::kThreshold) return sum >= threshold ? fraction / sum : 0.0;
   return fraction / (sum > 1.0 ? sum : 1.0);
 }
 
@@ -104,11 +110,12 @@ struct MomentumExchange {
 // not finite.
 std::vector<MomentumExchange> impose_rigid_velocity(const SolidCoverage& coverage, const dem::System& system,
                                                     const FaceVelocities& u, double density,
-                                                    Imposition rule = Imposition::kBlend);
+                                                    Imposition rule = Imposition::kBlend, double threshold = 0.5);
 // The same on a solver's velocity (its density; its grid must be the coverage's), as its
 // velocity constraint would call it (cfd/solver.hpp) before each stage's projection.
 std::vector<MomentumExchange> impose_rigid_velocity(const SolidCoverage& coverage, const dem::System& system,
-                                                    cfd::FluidSolver& solver, Imposition rule = Imposition::kBlend);
+                                                    cfd::FluidSolver& solver, Imposition rule = Imposition::kBlend,
+                                                    double threshold = 0.5);
 
 // Checks shared by the coupling's functions (ConfigError with the reason).
 void check_fields(const SolidCoverage& coverage, const ConstFaceVelocities& u, const char* what);
