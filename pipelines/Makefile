@@ -4,6 +4,7 @@
 #                                 three morphologies (M01, M10, M20), short dry collapses, analyze
 #   make -C pipelines dry-sweep   M01..M20 dry collapses (0.45 s each), then analyze
 #   make -C pipelines wet-sweep   M01..M20 dry and wet collapses, then analyze with both side by side
+#   make -C pipelines mpi-sweep   the same runs and analyze over MPI ranks (NP, MPIRUN_FLAGS; issue 8)
 #   make -C pipelines bench       benchmarks writing CSV files into $(OUT)/bench
 #
 # Variables: SAMPLE (CT slices), VOXEL_SIZE (m), OUT (output folder), MORPHS (e.g. "1 10 20",
@@ -67,6 +68,25 @@ dry-sweep: $(OUT)/results/runout.csv
 
 wet-sweep: $(OUT)/results/wet-sweep.stamp
 wet-runs: $(WET_RUNS)
+
+# The sweep over MPI ranks (tools/sweep, lib/sweep): mpirun starts NP ranks, on this machine or on
+# the hosts of MPIRUN_FLAGS (e.g. "--hostfile hosts"); each takes whole runs (CONDITIONS of
+# MORPHS) at MPI_THREADS threads and writes $(OUT)/runs/Mxx_{dry,wet}.h5, then rank 0 analyzes
+# them into $(OUT)/results: the files of dry-sweep / wet-sweep (bit for bit at the same thread
+# count). Finished runs are kept, so a stopped sweep resumes. As root, Open MPI also wants
+# OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 in the environment.
+NP          ?= 2
+MPIRUN      ?= mpirun
+MPIRUN_FLAGS ?=
+MPI_THREADS ?= 1
+CONDITIONS  ?= dry wet
+comma := ,
+.PHONY: mpi-sweep
+mpi-sweep: assemblies
+	$(MPIRUN) $(MPIRUN_FLAGS) -n $(NP) $(BIN)/sweep -c $(CONFIG) --threads $(MPI_THREADS) \
+	  --assemblies $(OUT)/assemblies --morphologies '$(MORPH_LIST)' \
+	  --conditions '[$(subst $(space),$(comma),$(strip $(CONDITIONS)))]' --end-time $(END_TIME) \
+	  --wet-config $(WET_CONFIG) -o $(OUT)
 
 # -------------------------------------------------------------------------------------- demo
 # The sample is regenerated from its recorded seed and compared with the shipped copy; then the

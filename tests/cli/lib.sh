@@ -7,7 +7,7 @@ rm -rf "$WORK"
 mkdir -p "$WORK"
 cd "$WORK"
 FAILED=0
-TOOLS="segment edt-build assemble-column simulate analyze synth-ct"
+TOOLS="segment edt-build assemble-column simulate analyze synth-ct sweep"
 
 # run CMD...: runs a tool, capturing stdout in out.txt, stderr in err.txt and the exit code in RC.
 run() {

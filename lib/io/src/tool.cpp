@@ -17,7 +17,7 @@ namespace idem::io {
 
 const std::vector<std::string>& all_config_sections() {
   static const std::vector<std::string> kSections = {
-      "synth_ct", "segment", "edt_build", "assemble", "scene", "simulate", "analyze"};
+      "synth_ct", "segment", "edt_build", "assemble", "scene", "simulate", "analyze", "sweep"};
   return kSections;
 }
 

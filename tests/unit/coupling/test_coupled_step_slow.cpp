@@ -8,7 +8,10 @@
 //   IDEM_SPIN_CELLS=4,8,16   IDEM_SPIN_RULES=threshold,blend   IDEM_FORCING_ITERATIONS=3
 // Measured (issue 7, 1 thread; coupling.threshold in brackets where not the default):
 //   array drag / Hasimoto  0.988 (4 cells/d), 1.001 (8); [½] 0.81, 0.906; [0.25] 0.967; [0.3] 0.948 (8)
-//   settling U / U_ref     Re 0.1: +3.8 % (4); [½] +30 % (4). Re 1: [½] +40 % (4), +26 % (8)
+//   settling U / U_ref     Re 0.1: +3.8 % (4), +2.4 % (8); [½] +30 % (4). Re 1: [½] +40 % (4), +26 % (8)
+//                          Re 70 (ν = 1e-6, a duct 50 d tall, 0.5 s; against Schiller–Naumann
+//                          with Di Felice's finite-Re wall factor 0.912, itself ±3 % or so):
+//                          +3.5 % (8); [½] +10 % (8)
 //   torque / Stokes        1.015 (4), 1.026 (8); [½] 0.65, 0.80, 0.90 (4, 8, 16); [0.25] 0.81, 0.94
 // The threshold was calibrated on the array drag at 8 cells per diameter (coupled_step.hpp);
 // every other figure is a check of it.

@@ -12,6 +12,10 @@ class Environment {
  public:
   // Initialises MPI (thread level FUNNELED) if `force` or launched_by_mpirun().
   explicit Environment(bool force = false);
+  // This process alone (rank 0 of 1) without touching MPI, whether or not MPI runs: what a
+  // sweep hands each of its runs, which are whole on one rank (idem/sweep/sweep.hpp).
+  struct Solo {};
+  explicit Environment(Solo) {}
   ~Environment();
   Environment(const Environment&) = delete;
   Environment& operator=(const Environment&) = delete;

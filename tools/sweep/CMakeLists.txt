@@ -1,0 +1,1 @@
+idem_tool(sweep SOURCES main.cpp DEPENDS idem::sweep)
