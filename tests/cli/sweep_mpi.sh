@@ -57,6 +57,16 @@ run mpirun -n 2 "$BIN/sweep" --threads 1 --assemblies assemblies --morphologies 
 expect_rc 0 "a second sweep"
 [ "$(grep -c 'exists, kept' err.txt)" -eq 4 ] && pass "every finished run kept" || fail "kept: $(grep -c 'exists, kept' err.txt)"
 
+# Hosts from a hostfile (here this machine, two slots): the same command a cluster takes.
+echo "localhost slots=2" > hosts
+run mpirun --hostfile hosts -n 2 "$BIN/sweep" --threads 1 --assemblies assemblies --morphologies '[1,20]' \
+  --conditions '[dry]' --end-time $END --set analyze.paraview=false -o hosted
+expect_rc 0 "mpirun --hostfile hosts -n 2 sweep"
+for r in M01_dry M20_dry; do
+  h5diff -q "serial/runs/$r.h5" "hosted/runs/$r.h5" /particles >/dev/null 2>&1 \
+    && pass "$r from the hostfile run identical to serial" || fail "$r from the hostfile run differs"
+done
+
 # Refusals: wet runs without their configuration, a missing assembly, a bad condition.
 run "$BIN/sweep" --assemblies assemblies --morphologies '[1]' --conditions '[wet]' --end-time $END -o nowet
 expect_rc 1 "wet runs without --wet-config"
