@@ -44,6 +44,8 @@ void CouplingOptions::read(Section& root) {
   s.read("threshold", threshold,
          {"", Range::open_closed(0, 1), "imposition threshold: faces whose control volume is at least this solid move "
                                         "with the grain (0.15: drag and torque within 3 % at 4 and 8 cells per d)"});
+  s.read("subtract_shell_added_mass", subtract_shell_added_mass,
+         {"", {}, "rigid inertia form: give back the potential added mass of the held shell beyond the grain's volume"});
   s.read("forcing_iterations", forcing_iterations,
          {"", Range::closed(1, 10), "imposition and projection passes per RK stage (2 or more: multi-direct forcing)"});
   std::string inertia = internal_inertia == InternalInertia::kRigid   ? "rigid"
@@ -394,9 +396,18 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
         load.inertia.force = rho_f * (p1[g] - p0[g]) / dt;
         load.inertia.torque = rho_f * (l1[g] - l0[g]) / dt;
       } else if (have_last && !grain.fixed) {
-        const HydrodynamicLoad held = held_momentum(g, v_now[g] - last_velocity_[g], l_now[g] - last_angular_velocity_[g]);
+        const Eigen::Vector3d dv = v_now[g] - last_velocity_[g];
+        const HydrodynamicLoad held = held_momentum(g, dv, l_now[g] - last_angular_velocity_[g]);
         load.inertia.force = rho_f * held.force / last_dt_;
         load.inertia.torque = rho_f * held.torque / last_dt_;
+        if (options_.subtract_shell_added_mass) {
+          // The held region exceeds the grain by a shell (threshold < ½); its impulsive (potential-
+          // flow) added mass, ½ ρ_f (V_held − V) per unit acceleration, is the discretisation's,
+          // not the grain's: given back here (CouplingOptions::subtract_shell_added_mass).
+          const HydrodynamicLoad translate = held_momentum(g, dv, Eigen::Vector3d::Zero());
+          const Eigen::Vector3d excess = translate.force - system_.shapes[grain.shape].volume * dv;
+          load.inertia.force += 0.5 * rho_f * excess / last_dt_;
+        }
       }
       // (ρ_f V) g, the same product as the weight m g = (ρ_s V) g, so that they cancel exactly
       // when ρ_s = ρ_f.

@@ -75,10 +75,11 @@ TEST(CoupledStep, NeutrallyBuoyantSphereStaysPut) {
 // (−C_m ρ_f/ρ_s)^n, below 1e-3 after 8 steps even at ρ_s/ρ_f = 1.1 (0.45^8 = 2e-3 of the first
 // step's 10 % excess), so a is measured as the mean acceleration over steps 8 … 20.
 // The discrete body is the staircase of MAC faces at least 0.15 solid (Imposition::kThreshold,
-// coupling.threshold), which reaches a little past the surface, so its added mass is larger:
-// CoupledStep.AddedMassConvergesWithResolution measures C_m = 0.93, 0.70, 0.60 at 4, 8, 16 cells
-// per diameter, an error of 1.5–1.7 h/d (with threshold ½: 0.62, 0.56, 0.54). At 8 cells per
-// diameter that is −6 % on a at ρ_s/ρ_f = 2.5, −9 % at 1.5 and −11 % at 1.1. What this test
+// coupling.threshold), which reaches a little past the surface; the shell's own added mass is
+// subtracted (coupling.subtract_shell_added_mass), and CoupledStep.AddedMassConvergesWithResolution
+// measures C_m = 0.66, 0.57, 0.54 at 4, 8, 16 cells per diameter (without the subtraction 0.93,
+// 0.70, 0.60, an error of 1.5–1.7 h/d; with threshold ½: 0.62, 0.56, 0.54). At 8 cells per
+// diameter that is −2.1 % on a at ρ_s/ρ_f = 2.5, −3.2 % at 1.5 and −3.9 % at 1.1. What this test
 // asserts, at every ratio, is that the added mass is there and of its size within the
 // staircase's first-order error, |C_m − ½| < 2 h/d (0.25 here), which tells C_m = ½ from no added
 // mass (C_m = 0) and from the lagged exchange without the internal-fluid term (C_m + 1), and that

@@ -87,8 +87,11 @@
 //   below the reference. Follower peak −15.5 cm/s at 0.181 s (−14.4 %), first contact 0.191 s
 //   (+0.031 s: FAILS the ±0.016 s), leader before it −13.9 cm/s (+9.3 %); 314 steps, 23 s. With
 //   0.25: −16.1 cm/s (−11.1 %), contact +0.031 s, leader +2.7 %; with ½: −16.1 (−11.3 %),
-//   −0.001 s, −0.8 %. The kiss time measures the added mass of a nearly neutral sphere, which
-//   the threshold that makes the viscous drag right gets 40 % too large (issue 7).
+//   −0.001 s, −0.8 %. With the held shell's added mass subtracted (the default now; C_m 0.57):
+//   follower peak −15.7 cm/s at 0.176 s (−13.7 %), first contact 0.182 s (+0.022 s: still FAILS
+//   the ±0.016 s), leader before it −12.8 cm/s (+1.1 %); at 0.1 s both spheres are still 10–12 %
+//   below the reference, so the start is slow by more than the added mass. At 16 cells/d (before
+//   the subtraction): contact +0.0196 s, peak −10.1 %, leader +1.1 %: the delay shrinks with h.
 //   No run tumbles by 0.25 s: the pair still touches and drifts sideways (0.03–0.14 cm), where
 //   the reference has them side by side at 0.249 s.
 #include <gtest/gtest.h>

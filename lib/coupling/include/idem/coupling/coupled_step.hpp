@@ -66,14 +66,16 @@
 // that no hydrodynamic force exceeds max_load_ratio times the grain's weight: a growing
 // oscillation trips one of them (the automatic step shrinks with the grain's speed, so the second
 // is the one that fires when the step is automatic). The bound holds for Imposition::kThreshold,
-// whose discrete C_m is 0.93, 0.70, 0.60 at 4, 8, 16 cells per diameter with the default
-// threshold 0.15 (0.62, 0.56, 0.54 with ½). With ½, measured on a sphere at 8 cells per diameter
+// whose discrete C_m is 0.66, 0.57, 0.54 at 4, 8, 16 cells per diameter with the default
+// threshold 0.15 and the shell's added mass subtracted (0.93, 0.70, 0.60 without; 0.62, 0.56,
+// 0.54 with ½). With ½, measured on a sphere at 8 cells per diameter
 // over 60 steps with the face-sum inertia, it is
 // stable at ρ_s/ρ_f = 0.5 and diverges at 0.45 (without the inertia term it is still bounded at
 // 1.4); with the rigid form, over 200 steps (bench_coupling stress), stable at 0.6 and stopped by
 // the load check at 0.5 (step 96). With the default threshold 0.15 and the rigid form: stable at
-// 0.8, stopped at 0.6 (step 13); the guard min_density_ratio is 0.95, above the discrete C_m at
-// 4 cells per diameter. kBlend and
+// 0.8, stopped at 0.6 (step 13); with the shell's added mass subtracted too (the default), over
+// 400 steps: 0.9 and above as at 2.5, 0.8 and 0.7 bounded but with transients of 6× and 30× the
+// grain's speed at 0.9, 0.6 stopped. The guard min_density_ratio is 0.95. kBlend and
 // kInterpolated hold fluid outside the surface and act with C_m ≈ 1.3 (blend, growing with the
 // steps) and 1.3–2.2 (interpolated, 8 and 4 cells per diameter), which moves the bound up with
 // them: the interpolated sphere at ρ_s/ρ_f = 1.5 blows up at 4 cells per diameter.
@@ -83,8 +85,9 @@
 // inside the surface, so the torque of a spinning sphere is 20 % low at 8 cells per diameter and
 // the Stokes drag 10 % low, both converging at first order in h/d (torque 0.65, 0.80, 0.90 at 4,
 // 8, 16 cells per diameter). The default threshold 0.15 (CouplingOptions::threshold) puts it at
-// the surface: drag and torque within 3 % at 4 and 8 cells per diameter, at the price of an added
-// mass 40 % high at 8 (the initial acceleration 6 % low at ρ_s/ρ_f = 2.5). With Crank–Nicolson diffusion at diffusion
+// the surface: drag and torque within 3 % at 4 and 8 cells per diameter; the added mass of the
+// shell it holds beyond the surface is given back (CouplingOptions::subtract_shell_added_mass),
+// leaving C_m = 0.57 at 8 (the initial acceleration 2 % low at ρ_s/ρ_f = 2.5). With Crank–Nicolson diffusion at diffusion
 // numbers of order 2 the implicit solve also relaxes the imposed velocity within each stage (the
 // constraint acts after it): the spinning sphere's torque falls from 0.80 to 0.68 of Stokes'.
 // Validations therefore run the fluid's diffusion explicitly.
@@ -131,8 +134,18 @@ struct CouplingOptions {
   // diameter 0.988; a spinning sphere's torque 1.015, 1.026 of Stokes' at 4, 8; the settling
   // velocity at Re 0.1 in a closed duct +3.8 % (4). What it costs: the fluid held rigid reaches
   // past the surface, so the added mass is larger, C_m = 0.93, 0.70, 0.60 at 4, 8, 16 cells per
-  // diameter against ½ (0.62, 0.56, 0.54 with ½), which moves the stability bound with it.
+  // diameter against ½ (0.62, 0.56, 0.54 with ½), unless subtract_shell_added_mass (below, the
+  // default) gives the shell's share back: 0.66, 0.57, 0.54.
   double threshold = 0.15;
+  // With internal_inertia: rigid. The faces a threshold below ½ holds reach past the surface, a
+  // shell of volume V_held − V moving with the grain; in an impulsive (potential-flow) start a
+  // body of volume V_held entrains ½ ρ_f V_held, not the grain's ½ ρ_f V, and the shell's excess
+  // is the discretisation's. Added back (the same lagged Δv/Δt as the rigid form): ½ ρ_f (P_held −
+  // V Δv)/Δt, P_held the held faces' momentum per unit ρ_f for the translation Δv (its rotation is
+  // left: a potential flow has no rotational added mass, and the shell's rotational inertia is
+  // the no-slip the torque needs). Measured C_m at 4, 8, 16 cells per diameter: 0.66, 0.57, 0.54
+  // (without: 0.93, 0.70, 0.60); steady drag and torque unchanged (Δv = 0).
+  bool subtract_shell_added_mass = true;
   // Imposition and projection passes per RK stage (≥ 2: multi-direct forcing, Luo et al. 2007).
   // Measured at 8 cells per diameter with 3 passes: the blend's settling error falls (4 cells per
   // diameter: +19 % → +6 %) but its added mass and torque grow (C_m 1.43, torque 1.12); the

@@ -29,15 +29,16 @@
 // Schiller–Naumann with the Haberman–Sayre wall factor):
 //                      C_m (0.507 in the box)   torque / Stokes   periodic-array drag / Hasimoto
 //   kThreshold, t = ½  0.56                     0.80              0.906 (4 cells per d: 0.81)
-//   kThreshold, 0.15   0.70                     1.026             1.001 (4 cells per d: 0.988)
+//   kThreshold, 0.15   0.57 (0.70 without the   1.026             1.001 (4 cells per d: 0.988)
+//                      shell subtraction)
 //   kBlend             1.28 and growing         1.00 (Δt 2.5 ms)
 //   kInterpolated      1.28                     1.07              (unstable at 4 cells per d)
 // (The settling velocity at Re ≈ 1 in a closed duct once stood in the last column: 1.26, 1.15,
 // 1.10 of Schiller–Naumann with Haberman & Sayre's Stokes wall factor; at that Re the walls lie
 // beyond the Oseen length and the factor overstates them, test_coupled_step_slow.cpp.)
 // With t = ½ the staircase's no-slip sits about a quarter cell inside the surface, hence its low
-// torque and drag; 0.15 puts it at the surface for the tangential flow, and the impermeable
-// boundary a little outside it, hence the larger added mass. The blend and the reconstruction
+// torque and drag; 0.15 puts it at the surface, and holds a thin shell of fluid outside it,
+// whose added mass the coupled step subtracts (coupled_step.hpp). The blend and the reconstruction
 // hold fluid outside the surface that moves with the grain at every stage, which makes the
 // explicit coupling's added-mass lag unstable already near ρ_s/ρ_f ≈ C_m ≈ 1.3
 // (coupled_step.hpp); the staircase converges at first order in h/d and is the one stable at the
