@@ -43,6 +43,14 @@ const auto* const kThreads = ::testing::AddGlobalTestEnvironment(new ThreadCount
 
 // The references (Schiller–Naumann, Haberman–Sayre): idem/coupling/drag_laws.hpp.
 
+// The defaults with imposition `rule` and IDEM_FORCING_ITERATIONS passes when set.
+CouplingOptions options_for(Imposition rule) {
+  CouplingOptions options;
+  options.imposition = rule;
+  if (const char* e = std::getenv("IDEM_FORCING_ITERATIONS")) options.forcing_iterations = std::atoi(e);
+  return options;
+}
+
 struct Settling {
   double terminal = 0;      // m/s, mean over the second half of the run
   double drift = 0;         // relative change of the velocity over the last fifth
@@ -55,10 +63,7 @@ Settling settle(SphereInBox scene, double end_time, Imposition rule) {
   dem::System sys = scene.system();
   cfd::FluidOptions fluid = scene.fluid();
   fluid.viscous_scheme = "explicit";
-  CouplingOptions options;
-  options.imposition = rule;
-  if (std::getenv("IDEM_FORCING_ITERATIONS")) options.forcing_iterations = std::atoi(std::getenv("IDEM_FORCING_ITERATIONS"));
-  CoupledStep coupled(sys, fluid, options);
+  CoupledStep coupled(sys, fluid, options_for(rule));
   Settling out;
   std::vector<double> t, v;
   Timer timer;
@@ -172,10 +177,7 @@ double spinning_torque(double cells, Imposition rule, double end_time, double* s
   sys.grains[0].set_angular_velocity(omega * axis);
   cfd::FluidOptions fluid = scene.fluid();
   fluid.viscous_scheme = "explicit";
-  CouplingOptions options;
-  options.imposition = rule;
-  if (std::getenv("IDEM_FORCING_ITERATIONS")) options.forcing_iterations = std::atoi(std::getenv("IDEM_FORCING_ITERATIONS"));
-  CoupledStep coupled(sys, fluid, options);
+  CoupledStep coupled(sys, fluid, options_for(rule));
   const double a = scene.radius(), mu = scene.fluid_density * scene.viscosity;
   const double stokes = 8 * kPi * mu * a * a * a * omega;
   double sum = 0;
@@ -246,9 +248,7 @@ ArrayDrag periodic_array_drag(double cells, double box, Imposition rule, double 
   const double target = 1e-3;  // m/s: Re = 0.1
   const double accel = 6 * kPi * mu * a * target * 1.2 / (scene.fluid_density * L * L * L);
   fluid.body_force = {0, 0, accel};
-  CouplingOptions options;
-  options.imposition = rule;
-  CoupledStep coupled(sys, fluid, options);
+  CoupledStep coupled(sys, fluid, options_for(rule));
   auto mean_w = [&] {
     const cfd::Field& w = coupled.fluid().velocity(2);
     const auto& n = coupled.fluid().grid().cells;
