@@ -321,15 +321,18 @@ void CoupledStep::fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::ve
   }
 }
 
-HydrodynamicLoad CoupledStep::held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw) const {
+HydrodynamicLoad CoupledStep::held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw,
+                                            Eigen::Vector3d* held_volume) const {
   const cfd::Grid& grid = coverage_.grid();
   const double volume = grid.cell_volume();
   const Eigen::Vector3d& centre = system_.grains[g].position;
+  if (held_volume) held_volume->setZero();
   HydrodynamicLoad out;  // force: momentum (m⁴/s, per unit ρ_f); torque: its moment
   for (const FaceFraction& f : coverage_.grain(g).faces) {
     const double w = imposition_weight(options_.imposition, f.fraction,
                                        coverage_.face_sum(f.axis, f.face[0], f.face[1], f.face[2]), options_.threshold);
     if (w == 0) continue;
+    if (held_volume) (*held_volume)[f.axis] += w * volume;
     const Eigen::Vector3d r = face_position(grid, f.axis, f.face) - centre;
     Eigen::Vector3d e = Eigen::Vector3d::Zero();
     e[f.axis] = w * volume * (dv + dw.cross(r))[f.axis];
@@ -397,15 +400,16 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
         load.inertia.torque = rho_f * (l1[g] - l0[g]) / dt;
       } else if (have_last && !grain.fixed) {
         const Eigen::Vector3d dv = v_now[g] - last_velocity_[g];
-        const HydrodynamicLoad held = held_momentum(g, dv, l_now[g] - last_angular_velocity_[g]);
+        Eigen::Vector3d held_volume;
+        const HydrodynamicLoad held = held_momentum(g, dv, l_now[g] - last_angular_velocity_[g], &held_volume);
         load.inertia.force = rho_f * held.force / last_dt_;
         load.inertia.torque = rho_f * held.torque / last_dt_;
         if (options_.subtract_shell_added_mass) {
           // The held region exceeds the grain by a shell (threshold < ½); its impulsive (potential-
           // flow) added mass, ½ ρ_f (V_held − V) per unit acceleration, is the discretisation's,
           // not the grain's: given back here (CouplingOptions::subtract_shell_added_mass).
-          const HydrodynamicLoad translate = held_momentum(g, dv, Eigen::Vector3d::Zero());
-          const Eigen::Vector3d excess = translate.force - system_.shapes[grain.shape].volume * dv;
+          const Eigen::Vector3d excess =
+              (held_volume.array() - system_.shapes[grain.shape].volume).matrix().cwiseProduct(dv);
           load.inertia.force += 0.5 * rho_f * excess / last_dt_;
         }
       }

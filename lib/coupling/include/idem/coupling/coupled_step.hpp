@@ -282,8 +282,10 @@ class CoupledStep {
   void init(const dem::DemSettings& dem);
   void check_grains_in_box() const;
   // The momentum per unit ρ_f (force) and its moment (torque) that a rigid velocity change dv,
-  // dw of grain g gives the faces the imposition holds for it (InternalInertia::kRigid).
-  HydrodynamicLoad held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw) const;
+  // dw of grain g gives the faces the imposition holds for it (InternalInertia::kRigid), and, when
+  // asked, the held volume per velocity component (m³: Σ w V_cell over the faces of each axis).
+  HydrodynamicLoad held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw,
+                                 Eigen::Vector3d* held_volume = nullptr) const;
   // I and its moment for every grain from the solver's current velocity, on the current coverage.
   void fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::vector<Eigen::Vector3d>& angular) const;
   double max_grain_courant(double dt, std::size_t* grain) const;
