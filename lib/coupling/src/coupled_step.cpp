@@ -302,44 +302,55 @@ double CoupledStep::stable_time_step() const {
   return dt;
 }
 
-void CoupledStep::fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::vector<Eigen::Vector3d>& angular) const {
-  const cfd::Grid& grid = coverage_.grid();
+namespace {
+
+// Σ over grain g's held faces (weight w > 0 by `options`' rule) of w V_cell u_f e_a(f), per unit
+// ρ_f, and its moment about `centre`; u_f = face_value(f, x_f) is the face's velocity component.
+// With `held_volume`, also Σ w V_cell per component (m³).
+template <class FaceValue>
+HydrodynamicLoad held_sum(const SolidCoverage& coverage, const CouplingOptions& options, std::size_t g,
+                          const Eigen::Vector3d& centre, const FaceValue& face_value,
+                          Eigen::Vector3d* held_volume = nullptr) {
+  const cfd::Grid& grid = coverage.grid();
   const double volume = grid.cell_volume();
+  if (held_volume) held_volume->setZero();
+  HydrodynamicLoad out;
+  for (const FaceFraction& f : coverage.grain(g).faces) {
+    const double w = imposition_weight(options.imposition, f.fraction,
+                                       coverage.face_sum(f.axis, f.face[0], f.face[1], f.face[2]), options.threshold);
+    if (w == 0) continue;
+    if (held_volume) (*held_volume)[f.axis] += w * volume;
+    const Eigen::Vector3d x = face_position(grid, f.axis, f.face);
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+    e[f.axis] = w * volume * face_value(f, x);
+    out.force += e;
+    out.torque += (x - centre).cross(e);
+  }
+  return out;
+}
+
+}  // namespace
+
+void CoupledStep::fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::vector<Eigen::Vector3d>& angular) const {
   const std::size_t n = system_.grains.size();
-  momentum.assign(n, Eigen::Vector3d::Zero());
-  angular.assign(n, Eigen::Vector3d::Zero());
+  momentum.resize(n);
+  angular.resize(n);
   for (std::size_t g = 0; g < n; ++g) {
-    const Eigen::Vector3d& centre = system_.grains[g].position;
-    for (const FaceFraction& f : coverage_.grain(g).faces) {
-      const double w = imposition_weight(options_.imposition, f.fraction,
-                                         coverage_.face_sum(f.axis, f.face[0], f.face[1], f.face[2]), options_.threshold);
-      Eigen::Vector3d e = Eigen::Vector3d::Zero();
-      e[f.axis] = w * volume * solver_->velocity(f.axis)(f.face[0], f.face[1], f.face[2]);
-      momentum[g] += e;
-      angular[g] += (face_position(grid, f.axis, f.face) - centre).cross(e);
-    }
+    const HydrodynamicLoad sum =
+        held_sum(coverage_, options_, g, system_.grains[g].position, [&](const FaceFraction& f, const Eigen::Vector3d&) {
+          return solver_->velocity(f.axis)(f.face[0], f.face[1], f.face[2]);
+        });
+    momentum[g] = sum.force;
+    angular[g] = sum.torque;
   }
 }
 
 HydrodynamicLoad CoupledStep::held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw,
                                             Eigen::Vector3d* held_volume) const {
-  const cfd::Grid& grid = coverage_.grid();
-  const double volume = grid.cell_volume();
   const Eigen::Vector3d& centre = system_.grains[g].position;
-  if (held_volume) held_volume->setZero();
-  HydrodynamicLoad out;  // force: momentum (m⁴/s, per unit ρ_f); torque: its moment
-  for (const FaceFraction& f : coverage_.grain(g).faces) {
-    const double w = imposition_weight(options_.imposition, f.fraction,
-                                       coverage_.face_sum(f.axis, f.face[0], f.face[1], f.face[2]), options_.threshold);
-    if (w == 0) continue;
-    if (held_volume) (*held_volume)[f.axis] += w * volume;
-    const Eigen::Vector3d r = face_position(grid, f.axis, f.face) - centre;
-    Eigen::Vector3d e = Eigen::Vector3d::Zero();
-    e[f.axis] = w * volume * (dv + dw.cross(r))[f.axis];
-    out.force += e;
-    out.torque += r.cross(e);
-  }
-  return out;
+  return held_sum(
+      coverage_, options_, g, centre,
+      [&](const FaceFraction& f, const Eigen::Vector3d& x) { return (dv + dw.cross(x - centre))[f.axis]; }, held_volume);
 }
 
 CoupledStepInfo CoupledStep::advance_fluid(double dt) {
@@ -377,13 +388,13 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
     if (fluid_form) fluid_momentum(p1, l1);
     // The rigid form: each grain's velocity and angular velocity now against the last step's.
     const std::size_t n = system_.grains.size();
-    std::vector<Eigen::Vector3d> v_now, l_now;
+    std::vector<Eigen::Vector3d> v_now, w_now;
     if (rigid_form) {
       v_now.resize(n);
-      l_now.resize(n);
+      w_now.resize(n);
       for (std::size_t g = 0; g < n; ++g) {
         v_now[g] = system_.grains[g].velocity;
-        l_now[g] = system_.grains[g].angular_velocity;
+        w_now[g] = system_.grains[g].angular_velocity;
       }
     }
     const bool have_last = rigid_form && last_velocity_.size() == n && last_dt_ > 0;
@@ -401,7 +412,7 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
       } else if (have_last && !grain.fixed) {
         const Eigen::Vector3d dv = v_now[g] - last_velocity_[g];
         Eigen::Vector3d held_volume;
-        const HydrodynamicLoad held = held_momentum(g, dv, l_now[g] - last_angular_velocity_[g], &held_volume);
+        const HydrodynamicLoad held = held_momentum(g, dv, w_now[g] - last_angular_velocity_[g], &held_volume);
         load.inertia.force = rho_f * held.force / last_dt_;
         load.inertia.torque = rho_f * held.torque / last_dt_;
         if (options_.subtract_shell_added_mass) {
@@ -434,7 +445,7 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
     }
     if (rigid_form) {
       last_velocity_ = std::move(v_now);
-      last_angular_velocity_ = std::move(l_now);
+      last_angular_velocity_ = std::move(w_now);
       last_dt_ = dt;
     }
     info.seconds_fluid = timer.seconds();

@@ -3,13 +3,23 @@
 // walls are far), no global damping (it would hide exactly what the tests measure).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 
 #include "coupling_shapes.hpp"
 #include "idem/cfd/options.hpp"
+#include "idem/core/parallel.hpp"
 #include "idem/dem/system.hpp"
 
 namespace idem::test {
+
+// Every binary that includes this header runs its tests on one thread (the timings they print are
+// per thread, and the figures must not depend on the machine); one registration per binary.
+struct OneThread : ::testing::Environment {
+  void SetUp() override { set_thread_count(1); }
+};
+inline const ::testing::Environment* const kOneThread = ::testing::AddGlobalTestEnvironment(new OneThread);
 
 struct SphereInBox {
   double diameter = 1e-3;               // m

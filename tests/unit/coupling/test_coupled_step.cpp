@@ -18,15 +18,6 @@ using namespace idem::coupling;
 using idem::test::kPi;
 using idem::test::SphereInBox;
 
-namespace {
-
-struct ThreadCount : ::testing::Environment {
-  void SetUp() override { set_thread_count(1); }
-};
-const auto* const kThreads = ::testing::AddGlobalTestEnvironment(new ThreadCount);
-
-}  // namespace
-
 // (a) A neutrally buoyant sphere (ρ_s = ρ_f) at rest in a closed box of fluid at rest. The
 // fluid never sees the hydrostatic pressure (the solver splits it off), so it stays at rest to the
 // last bit and the exchange and inertia terms are exactly zero; the buoyancy −(ρ_f V) g is the

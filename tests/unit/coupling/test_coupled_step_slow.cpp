@@ -36,11 +36,6 @@ using idem::test::SphereInBox;
 
 namespace {
 
-struct ThreadCount : ::testing::Environment {
-  void SetUp() override { set_thread_count(1); }
-};
-const auto* const kThreads = ::testing::AddGlobalTestEnvironment(new ThreadCount);
-
 // The references (Schiller–Naumann, Haberman–Sayre): idem/coupling/drag_laws.hpp.
 
 // The defaults with imposition `rule` and IDEM_FORCING_ITERATIONS passes when set.

@@ -116,11 +116,6 @@ using namespace idem::coupling;
 
 namespace {
 
-struct ThreadCount : ::testing::Environment {
-  void SetUp() override { set_thread_count(1); }
-};
-const auto* const kThreads = ::testing::AddGlobalTestEnvironment(new ThreadCount);
-
 constexpr double kCm = 1e-2;  // m
 
 double env_or(const char* name, double fallback) {
