@@ -55,6 +55,7 @@ idem_cli_test(fluid_xdmf)
 idem_cli_test(simulate_wet)
 idem_unit_test(test_sweep SOURCES unit/sweep/test_sweep.cpp DEPENDS idem::sweep)
 idem_cli_test(sweep_mpi LABELS mpi TIMEOUT 600)
+idem_cli_test(simulate_mpi LABELS mpi TIMEOUT 600)
 set_tests_properties(cli.fluid_xdmf PROPERTIES SKIP_RETURN_CODE 77)
 idem_unit_test(test_levelset_shapes SOURCES unit/levelset/test_mass_properties.cpp unit/levelset/test_nodes.cpp
                unit/levelset/test_morphology.cpp unit/levelset/test_grain_files.cpp unit/levelset/test_edt_build.cpp

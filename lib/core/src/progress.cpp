@@ -31,6 +31,11 @@ void Progress::advance(std::int64_t n) {
   maybe_print(false);
 }
 
+void Progress::count(std::int64_t n) {
+  done_.fetch_add(n, std::memory_order_relaxed);
+  maybe_print(false);
+}
+
 void Progress::set(std::int64_t done) {
   done_.store(done, std::memory_order_relaxed);
   check_interrupt();

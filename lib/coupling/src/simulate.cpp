@@ -1,6 +1,7 @@
 #include "idem/coupling/simulate.hpp"
 
 #include <filesystem>
+#include <optional>
 
 #include "idem/cfd/output.hpp"
 #include "idem/cfd/run.hpp"
@@ -8,6 +9,7 @@
 #include "idem/core/log.hpp"
 #include "idem/core/strings.hpp"
 #include "idem/coupling/wet_run.hpp"
+#include "idem/dem/domain.hpp"
 #include "idem/io/assembly_file.hpp"
 #include "idem/io/tool.hpp"
 
@@ -75,9 +77,28 @@ void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx, co
   log::info("dry iDEM: ", system.grains.size(), " grains (", system.shapes.size(), " shapes, ", nodes, " nodes), ",
             system.walls.size(), " walls; time step ", runner.time_step(), " s (critical ", runner.critical_step(),
             " s), ", o.time.end_time, " s simulated");
+  // Under mpirun with several ranks the grains are decomposed into x-slabs (dem/domain.hpp).
+  std::optional<dem::Domain> domain;
+  if (ctx.mpi().size() > 1) {
+    domain.emplace(static_cast<int>(system.grains.size()));
+    domain->rebalance_tolerance = o.dem.rebalance_tolerance;
+    runner.set_domain(&*domain);
+    std::vector<std::string> cuts;
+    for (double x : domain->bounds()) cuts.push_back(cat(x));
+    log::info("decomposed over ", domain->size(), " MPI ranks in x-slabs (first cuts at x = ",
+              join(cuts), " m; re-cut when a rank holds ",
+              100 * (1 + domain->rebalance_tolerance), " % of the mean)");
+  }
   const std::string restart = ctx.args().get("restart");
   if (!restart.empty()) runner.restore(restart, config_text);
   const dem::RunSummary sum = runner.run(checkpoint, config_text);
+  if (domain) {
+    const dem::DomainStats& ds = domain->stats();
+    log::info("rank 0: ", domain->owned().size(), " grains owned, ", domain->ghosts(), " ghosts at the end; ",
+              ds.exchanges, " exchanges (", ds.migrated, " grains left this rank, ", ds.rebalances,
+              " re-cuts); halo ", format_duration(ds.seconds_halo), ", exchanges ",
+              format_duration(ds.seconds_exchange), ", reductions ", format_duration(ds.seconds_reduce));
+  }
   if (ctx.mpi().rank() != 0) return;
   runner.write(output, ctx.file_info(cfd::kRunSchema, cfd::kRunSchemaVersion), meta);
   std::error_code ec;
@@ -85,6 +106,14 @@ void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx, co
   log::info("wrote ", output, ": ", sum.frames, " frames, ", sum.steps, " steps in ", format_duration(sum.wall_seconds),
             " (", format_count(sum.steps * static_cast<double>(system.grains.size()) / std::max(sum.wall_seconds, 1e-9)),
             " grain-steps/s); deepest overlap ", sum.max_overlap, " m");
+}
+
+// Runs with a fluid are not decomposed yet: under several ranks rank 0 runs them alone.
+bool wet_on_root(io::Context& ctx) {
+  if (ctx.mpi().size() > 1)
+    log::warn("runs with a fluid are not decomposed over MPI ranks yet: rank 0 runs this one alone, the other ",
+              ctx.mpi().size() - 1, " rank(s) idle (use one rank per run, e.g. the sweep tool)");
+  return ctx.mpi().rank() == 0;
 }
 
 }  // namespace
@@ -107,7 +136,7 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
     meta.mean_roundness = assembly.mean_roundness;
     meta.source = in;
     if (o.wet) {
-      if (ctx.mpi().rank() != 0) return;
+      if (!wet_on_root(ctx)) return;
       run_wet_tool(system, o, ctx, meta, true);
     } else {
       run_dry(system, o, ctx, meta);
@@ -115,7 +144,7 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
     return;
   }
   if (o.scene.has_grains() && o.wet) {
-    if (ctx.mpi().rank() != 0) return;
+    if (!wet_on_root(ctx)) return;
     dem::System system = o.scene.build();
     dem::RunMetadata meta;
     meta.source = in;
@@ -123,7 +152,7 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
     return;
   }
   if (o.wet) {
-    if (ctx.mpi().rank() != 0) return;
+    if (!wet_on_root(ctx)) return;
     if (!o.fluid.has_box || !o.fluid.has_cells)
       throw ConfigError(cat("scene.fluid.", o.fluid.has_box ? "cells" : "box",
                             ": required for a fluid without grains (coupling.cells_per_diameter needs grains to scale by)"));

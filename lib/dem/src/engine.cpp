@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+
+#include "idem/dem/domain.hpp"
 
 namespace idem::dem {
 
@@ -18,6 +21,15 @@ void System::assign_mass_properties() {
 
 Engine::Engine(System& system) : sys_(system) {}
 
+void Engine::set_domain(Domain* domain) {
+  domain_ = domain;
+  reference_.clear();  // the next step rebuilds the lists (and exchanges)
+  epoch_.clear();
+}
+
+const std::vector<int>& Engine::owned() const { return domain_ ? domain_->owned() : all_; }
+const std::vector<int>& Engine::local() const { return domain_ ? domain_->local() : all_; }
+
 void Engine::build_candidates() {
   candidates_.clear();
   const int n = static_cast<int>(sys_.grains.size());
@@ -25,9 +37,14 @@ void Engine::build_candidates() {
   for (const auto& g : sys_.grains) rmax = std::max(rmax, sys_.shapes[g.shape].bounding_radius());
   skin_ = 0.2 * rmax;
   node_skin_ = 0.025 * rmax;
+  // Decomposed: migration and the ghosts within reach of a candidate pair (centres closer
+  // than two bounding radii and the skin) before the lists are made.
+  if (domain_) domain_->exchange(sys_, history_, 2.0 * rmax + skin_);
+  const std::vector<int>& local = this->local();
+  auto owned = [&](int i) { return !domain_ || domain_->is_owned(i); };
   reference_.resize(n);
   reference_orientation_.resize(n);
-  for (int i = 0; i < n; ++i) {
+  for (int i : local) {
     reference_[i] = sys_.grains[i].position;
     reference_orientation_[i] = sys_.grains[i].orientation;
   }
@@ -44,16 +61,18 @@ void Engine::build_candidates() {
       if (a.cz != b.cz) return a.cz < b.cz;
       return a.grain < b.grain;
     };
-    std::vector<Item> items(n);
-    for (int i = 0; i < n; ++i) {
+    std::vector<Item> items(local.size());
+    for (size_t k = 0; k < local.size(); ++k) {
+      const int i = local[k];
       const auto& p = sys_.grains[i].position;
-      items[i] = {static_cast<std::int64_t>(std::floor(p.x() / cell)), static_cast<std::int64_t>(std::floor(p.y() / cell)),
+      items[k] = {static_cast<std::int64_t>(std::floor(p.x() / cell)), static_cast<std::int64_t>(std::floor(p.y() / cell)),
                   static_cast<std::int64_t>(std::floor(p.z() / cell)), i};
     }
     std::vector<Item> sorted = items;
     std::sort(sorted.begin(), sorted.end(), less);
-    for (int i = 0; i < n; ++i) {
-      const Item& me = items[i];
+    for (size_t k = 0; k < local.size(); ++k) {
+      const int i = local[k];
+      const Item& me = items[k];
       const Grain& a = sys_.grains[i];
       const double ra = sys_.shapes[a.shape].bounding_radius();
       for (std::int64_t dx = -1; dx <= 1; ++dx)
@@ -64,6 +83,7 @@ void Engine::build_candidates() {
             for (; it != sorted.end() && it->cx == lo.cx && it->cy == lo.cy && it->cz == lo.cz; ++it) {
               const int j = it->grain;
               if (j <= i) continue;
+              if (!owned(i) && !owned(j)) continue;  // two ghosts: their owners' pair
               const Grain& b = sys_.grains[j];
               if (a.fixed && b.fixed) continue;
               const double rr = ra + sys_.shapes[b.shape].bounding_radius() + skin_;
@@ -72,7 +92,7 @@ void Engine::build_candidates() {
           }
     }
   }
-  for (int i = 0; i < n; ++i) {
+  for (int i : this->owned()) {
     const Grain& g = sys_.grains[i];
     if (g.fixed) continue;
     const double r = sys_.shapes[g.shape].bounding_radius() + skin_;
@@ -108,8 +128,18 @@ double Engine::moved_since(size_t i, const Eigen::Vector3d& x, const Eigen::Quat
 
 void Engine::broad_phase() {
   const size_t n = sys_.grains.size();
+  if (all_.size() != n) {
+    all_.resize(n);
+    std::iota(all_.begin(), all_.end(), 0);
+  }
   bool rebuild = reference_.size() != n || analytic_built_ != model_.analytic_spheres;
-  for (size_t i = 0; !rebuild && i < n; ++i) rebuild = moved_since(i, reference_[i], reference_orientation_[i]) > 0.5 * skin_;
+  if (!rebuild)
+    for (int i : owned())
+      if (moved_since(i, reference_[i], reference_orientation_[i]) > 0.5 * skin_) {
+        rebuild = true;
+        break;
+      }
+  if (domain_) rebuild = domain_->any(rebuild);  // every rank rebuilds at the serial run's steps
   if (rebuild) build_candidates();
   // Epochs, then the node lists that are out of date.
   if (epoch_.size() != n) {
@@ -121,7 +151,7 @@ void Engine::broad_phase() {
       epoch_orientation_[i] = sys_.grains[i].orientation;
     }
   }
-  for (size_t i = 0; i < n; ++i)
+  for (int i : local())
     if (needs_epoch_[i] && moved_since(i, epoch_position_[i], epoch_orientation_[i]) > 0.25 * node_skin_) {
       ++epoch_[i];
       epoch_position_[i] = sys_.grains[i].position;
@@ -209,17 +239,27 @@ void Engine::compute_forces(double dt) {
   wall_power_ = 0;
   std::vector<PairHistory> next;
   next.reserve(results_.size());
+  // Decomposed: forces on the owned grains only (a ghost's are summed by its owner, from the
+  // same pairs in the same order), statistics on the rank owning the pair's first grain.
+  auto owned = [&](int i) { return !domain_ || domain_->is_owned(i); };
   for (size_t k = 0; k < pairs_.size(); ++k) {
     PairResult& r = results_[k];
     const Pair& p = pairs_[k];
-    force_[p.a] += r.force_a;
-    torque_[p.a] += r.torque_a;
+    const bool mine = owned(p.a);
+    if (mine) {
+      force_[p.a] += r.force_a;
+      torque_[p.a] += r.torque_a;
+    }
     if (p.b >= 0) {
-      force_[p.b] += r.force_b;
-      torque_[p.b] += r.torque_b;
+      if (owned(p.b)) {
+        force_[p.b] += r.force_b;
+        torque_[p.b] += r.torque_b;
+      }
     } else {
       wall_power_ += r.force_a.dot(sys_.walls[-p.b - 1].velocity);
     }
+    if (r.contact_nodes) next.push_back(std::move(r.history));
+    if (!mine) continue;
     stats_.node_checks += r.node_checks;
     if (r.contact_nodes) {
       stats_.contact_nodes += r.contact_nodes;
@@ -230,11 +270,10 @@ void Engine::compute_forces(double dt) {
         stats_.max_overlap_grain = r.min_phi_grain;
         stats_.max_overlap_partner = r.min_phi_grain == p.a ? p.b : p.a;
       }
-      next.push_back(std::move(r.history));
     }
   }
   history_.swap(next);
-  for (size_t i = 0; i < n; ++i) {
+  for (int i : this->owned()) {
     const Grain& g = sys_.grains[i];
     force_[i] += g.mass * sys_.gravity + g.external_force;
     torque_[i] += g.external_torque;
@@ -244,9 +283,14 @@ void Engine::compute_forces(double dt) {
 void Engine::step(double dt) {
   compute_forces(dt);
   const double gamma = sys_.material.global_damping;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, sys_.grains.size(), 64), [&](const auto& r) {
-    for (size_t i = r.begin(); i < r.end(); ++i) integrate(sys_.grains[i], force_[i], torque_[i], dt, gamma);
+  const std::vector<int>& mine = owned();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, mine.size(), 64), [&](const auto& r) {
+    for (size_t k = r.begin(); k < r.end(); ++k) {
+      const int i = mine[k];
+      integrate(sys_.grains[i], force_[i], torque_[i], dt, gamma);
+    }
   });
+  if (domain_) domain_->update_ghosts(sys_);
   ++step_count;
   time += dt;
 }

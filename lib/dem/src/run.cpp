@@ -11,6 +11,7 @@
 #include "idem/core/progress.hpp"
 #include "idem/core/strings.hpp"
 #include "idem/core/timer.hpp"
+#include "idem/dem/domain.hpp"
 #include "idem/dem/timestep.hpp"
 
 namespace idem::dem {
@@ -30,6 +31,9 @@ void DemSettings::read(config::Section& root) {
   s.read("energy_growth_tolerance", energy_growth_tolerance,
          {"", Range::positive(), "allowed growth of mechanical energy, fraction of the energy in play"});
   s.read("check_interval", check_interval, {"steps", Range::at_least(1), "steps between energy checks"});
+  s.read("rebalance_tolerance", rebalance_tolerance,
+         {"", Range::non_negative(),
+          "MPI runs: re-cut the x-slabs when a rank owns more than (1 + this) x the mean number of grains"});
 }
 
 namespace {
@@ -73,29 +77,97 @@ Runner::Runner(System& system, const TimeSettings& time, const DemSettings& sett
   rec_.observable_values.assign(rec_.observable_names.size(), {});
 }
 
-double Runner::mechanical_energy() const {
-  double e = engine_.stats().elastic_energy;
-  for (size_t i = 0; i < sys_.grains.size(); ++i) {
-    const Grain& g = sys_.grains[i];
-    e += g.kinetic_energy() - g.mass * sys_.gravity.dot(g.position - start_position_[i]);
+void Runner::set_domain(Domain* domain) {
+  domain_ = domain;
+  engine_.set_domain(domain);
+  if (domain) domain->begin(sys_);
+}
+
+namespace {
+// f(i) for the grains this runner integrates: all of them, or the rank's owned ones.
+template <class F>
+void for_grains(const System& sys, const Domain* domain, F&& f) {
+  if (domain) {
+    for (int i : domain->owned()) f(i);
+  } else {
+    for (int i = 0; i < static_cast<int>(sys.grains.size()); ++i) f(i);
   }
-  return e;
+}
+}  // namespace
+
+double Runner::mechanical_energy() const {
+  double e = stats_.elastic_energy, grains = 0;
+  for_grains(sys_, domain_, [&](int i) {
+    const Grain& g = sys_.grains[i];
+    grains += g.kinetic_energy() - g.mass * sys_.gravity.dot(g.position - start_position_[i]);
+  });
+  if (domain_) domain_->reduce_sum(&grains, 1);
+  return e + grains;
 }
 
 double Runner::synchronized_energy() const {
   // At the start of the step just taken: saved_ holds positions, half-step velocity and momentum.
-  double e = engine_.stats().elastic_energy;
-  for (size_t i = 0; i < sys_.grains.size(); ++i) {
+  double e = stats_.elastic_energy, grains = 0;
+  for_grains(sys_, domain_, [&](int i) {
     const Grain& g = sys_.grains[i];
     const Eigen::Vector3d v = 0.5 * (saved_[i].velocity + g.velocity);
     const Eigen::Vector3d l = 0.5 * (saved_[i].body_momentum + g.body_momentum);
-    e += 0.5 * g.mass * v.squaredNorm() + 0.5 * l.cwiseAbs2().cwiseQuotient(g.inertia).sum() -
-         g.mass * sys_.gravity.dot(saved_[i].position - start_position_[i]);
+    grains += 0.5 * g.mass * v.squaredNorm() + 0.5 * l.cwiseAbs2().cwiseQuotient(g.inertia).sum() -
+              g.mass * sys_.gravity.dot(saved_[i].position - start_position_[i]);
+  });
+  if (domain_) domain_->reduce_sum(&grains, 1);
+  return e + grains;
+}
+
+void Runner::reduce_step(double external_power) {
+  stats_ = engine_.stats();
+  power_ = engine_.wall_power() + external_power;
+  double k[4] = {0, 0, 0, 0};
+  nonfinite_ = -1;
+  for_grains(sys_, domain_, [&](int i) {
+    const Grain& g = sys_.grains[i];
+    k[0] += 0.5 * g.mass * g.velocity.x() * g.velocity.x();
+    k[1] += 0.5 * g.mass * g.velocity.y() * g.velocity.y();
+    k[2] += 0.5 * g.mass * g.velocity.z() * g.velocity.z();
+    k[3] += 0.5 * g.body_momentum.cwiseAbs2().cwiseQuotient(g.inertia).sum();
+    if (nonfinite_ < 0 && (!g.position.allFinite() || !g.velocity.allFinite() || !g.body_momentum.allFinite()))
+      nonfinite_ = i;
+  });
+  if (domain_) {
+    double v[] = {k[0], k[1], k[2], k[3], double(stats_.contact_nodes), double(stats_.contact_pairs),
+                  stats_.elastic_energy, double(stats_.node_checks), power_, nonfinite_ >= 0 ? 1.0 : 0.0,
+                  interrupt_requested() ? 1.0 : 0.0};
+    domain_->reduce_sum(v, 11);
+    for (int a = 0; a < 4; ++a) k[a] = v[a];
+    stats_.contact_nodes = static_cast<int>(v[4]);
+    stats_.contact_pairs = static_cast<int>(v[5]);
+    stats_.elastic_energy = v[6];
+    stats_.node_checks = static_cast<std::uint64_t>(v[7]);
+    power_ = v[8];
+    domain_->reduce_max(stats_.max_overlap, stats_.max_overlap_grain, stats_.max_overlap_partner);
+    if (v[9] > 0) {  // some rank has a non-finite grain: the first of the lowest such rank
+      double bad = nonfinite_ >= 0 ? 1.0 : 0.0;
+      int unused = 0;
+      domain_->reduce_max(bad, nonfinite_, unused);
+    }
+    if (v[10] > 0) {  // an interrupt on any rank stops every rank here, at the same step
+      set_interrupt_requested(true);
+      throw Interrupted();
+    }
   }
-  return e;
+  for (int a = 0; a < 4; ++a) kinetic_[a] = k[a];
 }
 
 void Runner::record_frame() {
+  if (domain_) {
+    domain_->gather_to_root(sys_);
+    if (!domain_->root()) {  // the recording is rank 0's; the others keep the frame times
+      rec_.frame_step.push_back(engine_.step_count);
+      rec_.frame_time.push_back(engine_.time);
+      rec_.frames.emplace_back();
+      return;
+    }
+  }
   io::ParticleFrame f;
   for (const auto& g : sys_.grains) {
     f.position.push_back({g.position.x(), g.position.y(), g.position.z()});
@@ -110,14 +182,8 @@ void Runner::record_frame() {
 
 void Runner::record_observables() {
   const double n = std::max<size_t>(sys_.grains.size(), 1);
-  double ex = 0, ey = 0, ez = 0, er = 0;
-  for (const auto& g : sys_.grains) {
-    ex += 0.5 * g.mass * g.velocity.x() * g.velocity.x();
-    ey += 0.5 * g.mass * g.velocity.y() * g.velocity.y();
-    ez += 0.5 * g.mass * g.velocity.z() * g.velocity.z();
-    er += 0.5 * g.body_momentum.cwiseAbs2().cwiseQuotient(g.inertia).sum();
-  }
-  const auto& s = engine_.stats();
+  const double ex = kinetic_[0], ey = kinetic_[1], ez = kinetic_[2], er = kinetic_[3];
+  const auto& s = stats_;
   const double values[] = {ex / n, ey / n, ez / n, er / n, s.max_overlap, double(s.contact_nodes),
                            double(s.contact_pairs), s.elastic_energy};
   rec_.observable_step.push_back(engine_.step_count);
@@ -127,7 +193,7 @@ void Runner::record_observables() {
 
 void Runner::check_overlap() const {
   auto when = [&] { return cat("step ", engine_.step_count, " (t = ", engine_.time, " s)"); };
-  const ContactStats& s = engine_.stats();
+  const ContactStats& s = stats_;
   if (s.max_overlap > 0 && s.max_overlap_grain >= 0) {
     const int partner = s.max_overlap_partner;
     double limit;
@@ -148,24 +214,23 @@ void Runner::check_overlap() const {
 
 void Runner::check_state(double budget) {
   auto when = [&] { return cat("step ", engine_.step_count, " (t = ", engine_.time, " s)"); };
-  for (size_t i = 0; i < sys_.grains.size(); ++i) {
-    const Grain& g = sys_.grains[i];
-    if (!g.position.allFinite() || !g.velocity.allFinite() || !g.body_momentum.allFinite())
-      throw NumericalError(cat("grain ", i, " has a non-finite position or velocity at ", when(),
-                               ": the time step (", dt_, " s) is probably beyond the stable limit (", critical_,
-                               " s) or the contact stiffness too high"));
-  }
+  if (nonfinite_ >= 0)  // reduce_step found it (on every rank when decomposed)
+    throw NumericalError(cat("grain ", nonfinite_, " has a non-finite position or velocity at ", when(),
+                             ": the time step (", dt_, " s) is probably beyond the stable limit (", critical_,
+                             " s) or the contact stiffness too high"));
   check_overlap();
   if (engine_.step_count % settings_.check_interval == 0 && saved_.size() == sys_.grains.size()) {
     const double growth = synchronized_energy() - energy0_ - work_at_step_start_;
     if (growth > settings_.energy_growth_tolerance * budget && growth > 1e-30) {
-      int fastest = 0;
+      int fastest = 0, unused = 0;
       double kmax = -1;
-      for (size_t i = 0; i < sys_.grains.size(); ++i)
+      for_grains(sys_, domain_, [&](int i) {
         if (sys_.grains[i].kinetic_energy() > kmax) {
           kmax = sys_.grains[i].kinetic_energy();
-          fastest = static_cast<int>(i);
+          fastest = i;
         }
+      });
+      if (domain_) domain_->reduce_max(kmax, fastest, unused);
       throw NumericalError(cat("mechanical energy grew by ", growth, " J without a source at ", when(),
                                " (budget ", budget, " J); the most energetic grain is ", fastest,
                                ". Likely cause: the time step (", dt_, " s, critical ", critical_,
@@ -180,8 +245,12 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
   sum.time_step = dt_;
   sum.critical_step = critical_;
   const std::int64_t total_steps = static_cast<std::int64_t>(std::ceil(time_.end_time / dt_ - 1e-9));
+  if (domain_ && settings_.checkpoint_interval > 0)
+    throw ConfigError("simulate.checkpoint_interval: a run decomposed over MPI ranks does not write checkpoints yet; "
+                      "set it to 0 or run on one rank");
   if (engine_.step_count == 0) {
     engine_.compute_forces(dt_);  // forces and stats at t = 0 for the first frame
+    reduce_step(0);
     check_overlap();
     energy0_ = mechanical_energy();
     // compute_forces advanced the shear histories by one increment; start them afresh.
@@ -203,28 +272,35 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
     const bool checking = (engine_.step_count + 1) % settings_.check_interval == 0;
     if (checking) {
       saved_.resize(sys_.grains.size());
-      for (size_t i = 0; i < sys_.grains.size(); ++i)
+      for_grains(sys_, domain_, [&](int i) {
         saved_[i] = {sys_.grains[i].position, sys_.grains[i].velocity, sys_.grains[i].body_momentum};
+      });
     }
     // Work of external forces and moving walls over this step, at the mid-step velocities.
     engine_.step(dt_);
-    double ext = engine_.wall_power();
+    double external = 0;
     if (has_external_)
-      for (const auto& g : sys_.grains) ext += g.external_force.dot(g.velocity) + g.external_torque.dot(g.angular_velocity);
+      for_grains(sys_, domain_, [&](int i) {
+        const Grain& g = sys_.grains[i];
+        external += g.external_force.dot(g.velocity) + g.external_torque.dot(g.angular_velocity);
+      });
+    reduce_step(external);
+    const double ext = power_;
     // The energy check is taken at the start of this step (synchronized_energy), so it is
     // compared with the external work up to there, not including this step's.
     work_at_step_start_ = work_external_;
     work_external_ += ext * dt_;
     if (checking) {
       double in_play = 0;
-      for (size_t i = 0; i < sys_.grains.size(); ++i) {
+      for_grains(sys_, domain_, [&](int i) {
         const Grain& g = sys_.grains[i];
         in_play += std::fabs(g.mass * sys_.gravity.dot(saved_[i].position - start_position_[i])) + g.kinetic_energy();
-      }
-      budget_ = std::max({budget_, in_play + engine_.stats().elastic_energy, std::fabs(energy0_), std::fabs(work_external_)});
+      });
+      if (domain_) domain_->reduce_sum(&in_play, 1);
+      budget_ = std::max({budget_, in_play + stats_.elastic_energy, std::fabs(energy0_), std::fabs(work_external_)});
     }
-    max_overlap_ = std::max(max_overlap_, engine_.stats().max_overlap);
-    sum.node_checks += engine_.stats().node_checks;
+    max_overlap_ = std::max(max_overlap_, stats_.max_overlap);
+    sum.node_checks += stats_.node_checks;
     check_state(budget_);
     if (engine_.step_count % settings_.observable_interval == 0) record_observables();
     // Frames on the output grid, and the end state unless a frame was just written.
@@ -234,13 +310,16 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
       record_frame();
       ++next_frame_;
     }
-    progress.advance();
+    // Decomposed, the interrupt is taken in reduce_step on every rank at once, not here.
+    if (domain_) progress.count();
+    else progress.advance();
     if (settings_.checkpoint_interval > 0 && since_checkpoint.seconds() >= 60.0 * settings_.checkpoint_interval) {
       save_checkpoint(checkpoint, config_text);
       since_checkpoint.restart();
     }
   }
   progress.finish();
+  if (domain_) domain_->gather_all(sys_);
   sum.steps = engine_.step_count;
   sum.simulated = engine_.time;
   sum.frames = static_cast<int>(rec_.frames.size());
@@ -387,6 +466,7 @@ void Runner::save_checkpoint(const std::string& path, const std::string& config_
 }
 
 void Runner::restore(const std::string& path, const std::string& config_text) {
+  if (domain_) throw ConfigError("--restart: a run decomposed over MPI ranks cannot restart from a checkpoint yet");
   h5::File f = h5::File::open(path, kCheckpointSchema, 1);
   const auto& r = f.root();
   if (f.read_info().config != config_text)

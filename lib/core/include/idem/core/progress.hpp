@@ -23,6 +23,9 @@ class Progress {
 
   // Adds `n` completed units (thread-safe) and may redraw. Throws Interrupted on a signal.
   void advance(std::int64_t n = 1);
+  // The same without the interrupt check, for a loop that takes interrupts on all MPI ranks at
+  // once (a rank leaving a collective loop alone would leave the others waiting).
+  void count(std::int64_t n = 1);
   // Sets the completed count (monotone use only).
   void set(std::int64_t done);
   // Prints the final line ("label: done, N units in T s").

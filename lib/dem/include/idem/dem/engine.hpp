@@ -22,6 +22,13 @@
 //
 // Determinism: pairs are sorted by key, evaluated independently (their shear history is their
 // own), and their forces summed in pair order, so results do not depend on the thread count.
+//
+// Decomposed (set_domain, domain.hpp): the engine works on the rank's owned and ghost grains,
+// lists only the pairs with an owned grain (walls with owned grains), sums and integrates the
+// owned grains, and sends their new states to the ranks that hold them as ghosts. The lists are
+// rebuilt on every rank at once (any grain anywhere moved S/2), after the domain's exchange. Its
+// statistics (stats(), wall_power()) are then this rank's share: a pair is counted on the rank
+// that owns its first grain, so their sums over ranks are the serial figures.
 #pragma once
 
 #include <cstdint>
@@ -32,9 +39,16 @@
 
 namespace idem::dem {
 
+class Domain;
+
 class Engine {
  public:
   explicit Engine(System& system);
+
+  // Decomposes the work over MPI ranks (null: the whole system here). Call before the first
+  // step; `domain` must outlive the engine's use.
+  void set_domain(Domain* domain);
+  Domain* domain() const { return domain_; }
 
   // Advances the system by dt (s).
   void step(double dt);
@@ -66,6 +80,10 @@ class Engine {
   std::vector<size_t> stale_;
 
   System& sys_;
+  Domain* domain_ = nullptr;
+  std::vector<int> all_;                      // 0 .. n-1: the grains worked on without a domain
+  const std::vector<int>& owned() const;      // the grains this engine integrates
+  const std::vector<int>& local() const;      // and those it sees
   ContactModel model_;
   std::vector<Pair> pairs_;
   std::vector<Pair> candidates_;              // Verlet list, sorted by key

@@ -10,6 +10,12 @@
 //    damping and friction it can only fall, apart from the work of external forces and moving
 //    walls, so growth above `energy_growth_tolerance` of the energy in play means instability.
 //
+// Decomposed over MPI ranks (set_domain, domain.hpp), every rank runs the Runner: the self-checks
+// and the observables are reduced over the ranks (every rank takes the same decision, so an
+// error is raised on all of them at once, as is an interrupt), frames are gathered on rank 0,
+// which alone holds the recording and writes the run; at the end every rank has the whole final
+// state. Checkpoints of decomposed runs are not written yet (ConfigError).
+//
 // Checkpoints hold the whole state (grains, shear histories, frames and observables recorded so
 // far) in double precision, so a restart continues to the same bits as an uninterrupted run.
 #pragma once
@@ -37,6 +43,7 @@ struct DemSettings {
   bool analytic_spheres = false;      // exact sphere-sphere contact for exact spheres (opt-in)
   double energy_growth_tolerance = 0.1;  // fraction of the energy in play
   int check_interval = 10;            // steps between energy checks
+  double rebalance_tolerance = 0.1;   // decomposed runs: re-cut the slabs beyond this imbalance
 
   void read(config::Section& root);
 };
@@ -112,15 +119,26 @@ class Runner {
   const Recording& recording() const { return rec_; }
   Engine& engine() { return engine_; }
 
+  // Decomposes the run over the MPI ranks of `domain` (before run(); null: serial).
+  void set_domain(Domain* domain);
+
  private:
   void record_frame();
   void record_observables();
+  void reduce_step(double external_power);
   void check_state(double start_energy_budget);
   void check_overlap() const;
   double mechanical_energy() const;
   double synchronized_energy() const;
 
   System& sys_;
+  Domain* domain_ = nullptr;
+  // The statistics and sums of the step just taken over all grains (over every rank when
+  // decomposed): contacts, wall power, kinetic energies, non-finite grains.
+  ContactStats stats_;
+  double power_ = 0;
+  double kinetic_[4] = {0, 0, 0, 0};
+  int nonfinite_ = -1;  // a grain with a non-finite state, or -1
   TimeSettings time_;
   DemSettings settings_;
   Engine engine_;

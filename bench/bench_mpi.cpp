@@ -1,0 +1,221 @@
+// Scaling of the decomposed DEM (issue 8; dem/domain.hpp): run under mpirun.
+//
+//   mpirun -n P bench_mpi run ASSEMBLY [--steps N] [--threads T] [--label L] [--header]
+//                             [--state-out FILE] [--reference FILE]
+//       N DEM steps of ASSEMBLY (the collapse column, or one advanced by `bench_dem prepare`) on P
+//       ranks (P = 1: the serial engine, no domain), one CSV row on stdout:
+//         solver,case,ranks,threads,grains,steps,wall_s,grain_steps_per_s,compute_s_max,compute_s_mean,
+//         halo_s_mean,exchange_s_mean,reduce_s_mean,ghosts_mean,owned_max,owned_mean,halo_bytes_per_step,
+//         halo_messages_per_step,exchanges,migrated,exchange_bytes_per_exchange,max_position_error_m
+//       compute = wall − halo − exchange − reduce on each rank (the halo and the reductions include the
+//       wait for the slowest rank, i.e. the load imbalance); the byte and message counts are sent by
+//       each rank, mean over ranks. --state-out writes the final positions (raw doubles), --reference
+//       compares with such a file: max_position_error_m (0 when the trajectories agree bit for bit).
+//
+//   bench_mpi model MEASURED.csv [--ranks 64,512] [--grains-per-rank G]
+//       The cost model from the rows of `run` (1 and 2 ranks of one case): per step
+//         T(P) = c_g · N/P · λ + h(P) + r · log2(P) + x / k,
+//       c_g the compute per grain-step (1 rank), λ the imbalance max/mean owned, h the halo per step
+//       (a slab has two faces: the 2-rank figure per face, doubled), r the cost of one reduction
+//       round (the 2-rank reductions are one round), x the cost of one exchange and k the steps
+//       between exchanges; rows for strong scaling (the measured N) and weak scaling (G grains per rank).
+#include <mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <sstream>
+
+#include "dem_bench_common.hpp"
+#include "idem/core/error.hpp"
+#include "idem/core/log.hpp"
+#include "idem/core/mpi_env.hpp"
+#include "idem/core/parallel.hpp"
+#include "idem/dem/domain.hpp"
+#include "idem/dem/run.hpp"
+
+namespace fs = std::filesystem;
+using namespace idem;
+using namespace idem::bench;
+
+namespace {
+
+void usage() {
+  std::fprintf(stderr, "usage: mpirun -n P bench_mpi run ASSEMBLY ... | bench_mpi model MEASURED.csv (see bench/bench_mpi.cpp)\n");
+  std::exit(1);
+}
+
+const char* kHeader =
+    "solver,case,ranks,threads,grains,steps,wall_s,grain_steps_per_s,compute_s_max,compute_s_mean,halo_s_mean,"
+    "exchange_s_mean,reduce_s_mean,ghosts_mean,owned_max,owned_mean,halo_bytes_per_step,halo_messages_per_step,"
+    "exchanges,migrated,exchange_bytes_per_exchange,max_position_error_m";
+
+int cmd_run(const Args& a, const mpi::Environment& env) {
+  const std::string path = a.at(0, "ASSEMBLY");
+  const long steps = a.integer("steps", 2000);
+  set_thread_count(static_cast<int>(a.integer("threads", 1)));
+  const std::string label = a.str("label", fs::path(path).stem().string());
+  dem::System sys = load_system(path);
+  const int n = static_cast<int>(sys.grains.size());
+  dem::DemSettings settings;
+  double dt;
+  {
+    dem::System probe = sys;
+    dem::TimeSettings t;
+    dt = dem::Runner(probe, t, settings).time_step();
+  }
+  dem::TimeSettings t;
+  t.time_step = dt;
+  t.end_time = steps * dt;
+  t.output_interval = 1e-3;  // the production frame interval: its gathers are part of the cost
+  dem::Runner runner(sys, t, settings);
+  std::optional<dem::Domain> domain;
+  if (env.size() > 1) {
+    domain.emplace(n);
+    runner.set_domain(&*domain);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  const auto start = std::chrono::steady_clock::now();
+  const dem::RunSummary sum = runner.run("", "");
+  MPI_Barrier(MPI_COMM_WORLD);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  dem::DomainStats ds;
+  double owned = n, ghosts = 0;
+  if (domain) {
+    ds = domain->stats();
+    owned = static_cast<double>(domain->owned().size());
+    ghosts = domain->ghosts();
+  }
+  const double comm = ds.seconds_halo + ds.seconds_exchange + ds.seconds_reduce;
+  const double mine[] = {sum.wall_seconds - comm, ds.seconds_halo, ds.seconds_exchange, ds.seconds_reduce, ghosts, owned,
+                         double(ds.halo_bytes), double(ds.halo_messages), double(ds.exchanges), double(ds.migrated),
+                         double(ds.exchange_bytes)};
+  constexpr int kFields = 11;
+  std::vector<double> all(kFields * env.size());
+  MPI_Gather(mine, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  if (env.rank() != 0) return 0;
+
+  double error = NAN;
+  std::vector<double> state;
+  for (const auto& g : sys.grains) state.insert(state.end(), {g.position.x(), g.position.y(), g.position.z()});
+  if (a.has("state-out")) {
+    std::ofstream out(a.str("state-out"), std::ios::binary);
+    out.write(reinterpret_cast<const char*>(state.data()), static_cast<std::streamsize>(state.size() * sizeof(double)));
+  }
+  if (a.has("reference")) {
+    std::ifstream in(a.str("reference"), std::ios::binary);
+    std::vector<double> ref(state.size());
+    in.read(reinterpret_cast<char*>(ref.data()), static_cast<std::streamsize>(ref.size() * sizeof(double)));
+    if (!in) throw IoError(cat(a.str("reference"), ": not a state of ", n, " grains"));
+    error = 0;
+    for (size_t k = 0; k < state.size(); ++k) error = std::max(error, std::fabs(state[k] - ref[k]));
+  }
+  const int P = env.size();
+  auto col = [&](int f, bool max) {
+    double v = max ? -1e300 : 0;
+    for (int r = 0; r < P; ++r) v = max ? std::max(v, all[r * kFields + f]) : v + all[r * kFields + f] / P;
+    return v;
+  };
+  if (a.has("header")) std::printf("%s\n", kHeader);
+  const double ex = col(8, true);
+  std::printf("idem,%s,%d,%ld,%d,%lld,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", field(label).c_str(), P,
+              a.integer("threads", 1), n, static_cast<long long>(sum.steps), num(wall).c_str(),
+              num(sum.steps * double(n) / wall).c_str(), num(col(0, true)).c_str(), num(col(0, false)).c_str(),
+              num(col(1, false)).c_str(), num(col(2, false)).c_str(), num(col(3, false)).c_str(),
+              num(col(4, false)).c_str(), num(col(5, true)).c_str(), num(col(5, false)).c_str(),
+              num(col(6, false) / sum.steps).c_str(), num(col(7, false) / sum.steps).c_str(), num(ex, 10).c_str(),
+              num(col(9, false) * P, 10).c_str(), num(ex > 0 ? col(10, false) / ex : 0).c_str(), num(error, 3).c_str());
+  return 0;
+}
+
+// ---------------------------------------------------------------------------- the cost model
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+int cmd_model(const Args& a) {
+  std::ifstream in(a.at(0, "MEASURED.csv"));
+  if (!in) throw IoError(cat(a.at(0, "MEASURED.csv"), ": cannot read"));
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> head = split(line);
+  auto index = [&](const std::string& name) {
+    for (size_t k = 0; k < head.size(); ++k)
+      if (head[k] == name) return k;
+    throw IoError(cat("no column ", name, " in the measured CSV"));
+  };
+  std::map<int, std::vector<std::string>> rows;  // by rank count: the last row of each
+  while (std::getline(in, line))
+    if (!line.empty()) {
+      auto r = split(line);
+      rows[std::atoi(r[index("ranks")].c_str())] = r;
+    }
+  if (!rows.count(1) || !rows.count(2)) throw IoError("the model needs a 1-rank and a 2-rank row of one case");
+  auto v = [&](int ranks, const std::string& c) { return std::atof(rows[ranks][index(c)].c_str()); };
+  const double N = v(1, "grains"), steps1 = v(1, "steps"), steps2 = v(2, "steps");
+  const double cg = v(1, "wall_s") / (steps1 * N);                 // s per grain-step
+  const double imbalance = v(2, "owned_max") / v(2, "owned_mean");
+  const double halo_face = v(2, "halo_s_mean") / steps2;           // one face (each of 2 ranks has one)
+  const double ghosts_face = v(2, "ghosts_mean");
+  const double round = v(2, "reduce_s_mean") / steps2;             // one round of the reductions per step
+  const double exchanges = v(2, "exchanges");
+  const double per_exchange = exchanges > 0 ? v(2, "exchange_s_mean") / exchanges : 0;
+  const double interval = exchanges > 0 ? steps2 / exchanges : steps2;
+  const double cutoff_note = ghosts_face;
+  std::printf(
+      "scaling,ranks,grains,grains_per_rank,compute_s_per_step,halo_s_per_step,reduce_s_per_step,exchange_s_per_step,"
+      "total_s_per_step,efficiency,note\n");
+  auto row = [&](const char* kind, double P, double grains) {
+    const double compute = cg * grains / P * (P > 1 ? imbalance : 1.0);
+    const double halo = P > 1 ? (P > 2 ? 2 : 1) * halo_face : 0;
+    const double reduce = P > 1 ? round * std::log2(P) : 0;
+    const double exch = P > 1 ? per_exchange / interval : 0;
+    const double total = compute + halo + reduce + exch;
+    const double ideal = cg * grains / P;
+    std::printf("%s,%g,%g,%g,%s,%s,%s,%s,%s,%s,%s\n", kind, P, grains, grains / P, num(compute).c_str(), num(halo).c_str(),
+                num(reduce).c_str(), num(exch).c_str(), num(total).c_str(), num(ideal / total, 3).c_str(),
+                grains / P < 2 * cutoff_note ? "slabs thinner than the ghost layers: needs pencils or blocks" : "");
+  };
+  const std::vector<double> ranks = a.list("ranks", "1,2,64,512");
+  const double G = a.num("grains-per-rank", N / 2);
+  for (double P : ranks) row("strong", P, N);
+  for (double P : ranks) row("weak", P, G * P);
+  std::fprintf(stderr,
+               "bench_mpi model: c_g %.3g s per grain-step, imbalance %.3f, halo %.3g s per face-step (%.0f ghosts), "
+               "reduction round %.3g s, exchange %.3g s every %.0f steps\n",
+               cg, imbalance, halo_face, ghosts_face, round, per_exchange, interval);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) usage();
+  log::set_tool_name("bench_mpi");
+  log::set_level(log::Level::kQuiet);
+  const std::string cmd = argv[1];
+  const Args a(argc, argv, 2);
+  try {
+    if (cmd == "model") return cmd_model(a);
+    if (cmd == "run") {
+      mpi::Environment env(true);
+      return cmd_run(a, env);
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "bench_mpi: %s\n", e.what());
+    return static_cast<int>(e.code());
+  }
+  usage();
+}

@@ -1,0 +1,114 @@
+// Spatial decomposition of the DEM over MPI ranks (issue 8): x-slabs, ghost grains, migration.
+//
+// Every rank holds the whole System: the shapes once per rank (they are the memory that
+// matters: level sets and nodes), and every grain's static data (shape, mass, inertia, fixed),
+// indexed by its global number. The moving state of a grain (position, orientation, velocity,
+// angular momentum) is current only where the grain is *owned* (its centre lies in the rank's
+// slab when the Verlet lists were last made) or a *ghost* (within the contact cut-off of the
+// slab: a ghost carries state only). Elsewhere it is stale and never read.
+//
+// The engine (engine.hpp) works on owned and ghost grains: it lists the pairs with at least one
+// owned grain, evaluates them, sums the forces on the owned ones and integrates those. A pair
+// across a slab boundary is evaluated on both ranks (each keeps its force on its own grain and
+// the same shear history), so no force crosses ranks and no reverse communication is needed.
+//
+// Communication:
+//  - after every step, each owned grain's new state goes to the ranks where it is a ghost
+//    (point to point with the neighbours, update_ghosts);
+//  - when the Verlet lists are rebuilt (a collective decision: some grain moved S/2), grains
+//    whose centre left the slab migrate to their new owner with their shear histories, the
+//    slabs are re-cut at the grains' x quantiles when the load is out of balance by more than
+//    `rebalance_tolerance`, and the ghost lists are made anew (exchange);
+//  - reductions of the statistics and observables (reduce_sum: to rank 0, then broadcast, so
+//    that every rank takes the same decision from the same bits).
+//
+// Reproducibility: the cut-off is the broad phase's own (the largest bounding diameter plus the
+// skin), so every pair the serial broad phase lists that involves an owned grain is listed here,
+// and its partners' states are the serial ones. Forces on a grain are summed in the global pair
+// key order, as in the serial engine; the trajectories are therefore those of the serial run bit
+// for bit, at any rank count. Sums over grains (kinetic energies, elastic energy, the energy
+// check) are added in another order and agree with the serial ones to rounding (1e-15 relative).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "idem/dem/contact.hpp"
+#include "idem/dem/system.hpp"
+
+namespace idem::dem {
+
+// Time and traffic of the decomposition, for the cost model (bench_mpi).
+struct DomainStats {
+  double seconds_halo = 0;       // update_ghosts
+  double seconds_exchange = 0;   // migration, rebalancing and ghost lists
+  double seconds_reduce = 0;     // reduce_sum, gather
+  std::int64_t halo_messages = 0, halo_bytes = 0;   // sent by this rank
+  std::int64_t exchanges = 0, migrated = 0, rebalances = 0;
+  std::int64_t exchange_bytes = 0;
+};
+
+class Domain {
+ public:
+  // Over MPI_COMM_WORLD (MPI must be initialised). ConfigError for more ranks than grains.
+  explicit Domain(int grains);
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool root() const { return rank_ == 0; }
+
+  // Slabs re-cut when the most loaded rank owns more than (1 + this) × the mean.
+  double rebalance_tolerance = 0.1;
+
+  // The first partition, from the whole initial state (every rank has it): slabs at the x
+  // quantiles of the grains, ownership, no ghosts yet (exchange makes them).
+  void begin(const System& sys);
+
+  // At a list rebuild (collective): migration with histories, rebalancing, new ghost lists for
+  // the contact cut-off `cutoff` (m, along x). `history` is the engine's, sorted by key.
+  void exchange(System& sys, std::vector<PairHistory>& history, double cutoff);
+
+  // After the owned grains moved (collective): their states to the ranks where they are ghosts.
+  void update_ghosts(System& sys);
+
+  // Every grain's current state on every rank (collective), e.g. at the end of a run.
+  void gather_all(System& sys);
+  // Rank 0's System gets every grain's current state (the others' are unchanged); collective.
+  void gather_to_root(System& sys);
+
+  // True on every rank when `v` is true on any (collective).
+  bool any(bool v) const;
+  // Element-wise sums over ranks, the same bits on every rank (collective).
+  void reduce_sum(double* v, int n) const;
+  void reduce_sum(std::vector<double>& v) const { reduce_sum(v.data(), static_cast<int>(v.size())); }
+  // The largest `value` over ranks with its two tags (the lowest rank wins a tie); collective.
+  void reduce_max(double& value, int& tag1, int& tag2) const;
+  // Every rank gets rank `from`'s string (collective).
+  std::string broadcast(const std::string& text, int from) const;
+
+  const std::vector<int>& owned() const { return owned_; }  // global indices, ascending
+  const std::vector<int>& local() const { return local_; }  // owned and ghosts, ascending
+  bool is_owned(int i) const { return role_[i] == kOwned; }
+  bool is_local(int i) const { return role_[i] != kNone; }
+  int owner_of(double x) const;
+  const std::vector<double>& bounds() const { return bounds_; }  // size() - 1 slab boundaries (m)
+  int ghosts() const { return static_cast<int>(local_.size() - owned_.size()); }
+
+  const DomainStats& stats() const { return stats_; }
+
+ private:
+  enum Role : char { kNone = 0, kOwned = 1, kGhost = 2 };
+  void cut_slabs(std::vector<double> x);
+  void set_roles(const std::vector<int>& owned, const std::vector<int>& ghosts);
+
+  int rank_ = 0, size_ = 1, n_ = 0;
+  std::vector<double> bounds_;
+  std::vector<char> role_;
+  std::vector<int> owned_, local_;
+  std::vector<std::vector<int>> send_;   // per rank: owned grains that are ghosts there
+  std::vector<std::vector<int>> recv_;   // per rank: its grains that are ghosts here
+  DomainStats stats_;
+};
+
+}  // namespace idem::dem

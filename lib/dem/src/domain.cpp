@@ -1,0 +1,377 @@
+// x-slab decomposition of the DEM (domain.hpp).
+#include "idem/dem/domain.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "idem/core/error.hpp"
+#include "idem/core/strings.hpp"
+#include "idem/core/timer.hpp"
+
+namespace idem::dem {
+
+namespace {
+
+constexpr int kState = 13;  // position 3, orientation 4 (w x y z), velocity 3, body momentum 3
+constexpr int kHaloTag = 8101;
+
+void pack_state(const Grain& g, double* s) {
+  s[0] = g.position.x(), s[1] = g.position.y(), s[2] = g.position.z();
+  s[3] = g.orientation.w(), s[4] = g.orientation.x(), s[5] = g.orientation.y(), s[6] = g.orientation.z();
+  s[7] = g.velocity.x(), s[8] = g.velocity.y(), s[9] = g.velocity.z();
+  s[10] = g.body_momentum.x(), s[11] = g.body_momentum.y(), s[12] = g.body_momentum.z();
+}
+
+void unpack_state(const double* s, Grain& g) {
+  g.position = {s[0], s[1], s[2]};
+  g.orientation = Eigen::Quaterniond(s[3], s[4], s[5], s[6]);
+  g.velocity = {s[7], s[8], s[9]};
+  g.body_momentum = {s[10], s[11], s[12]};
+  g.update_derived();
+}
+
+// A byte buffer for the mixed records of a migration.
+struct Bytes {
+  std::vector<char> data;
+  template <class T>
+  void put(const T& v) {
+    const size_t at = data.size();
+    data.resize(at + sizeof(T));
+    std::memcpy(data.data() + at, &v, sizeof(T));
+  }
+  void put(const double* v, size_t n) {
+    const size_t at = data.size();
+    data.resize(at + n * sizeof(double));
+    std::memcpy(data.data() + at, v, n * sizeof(double));
+  }
+};
+
+struct Reader {
+  const char* p;
+  const char* end;
+  template <class T>
+  T get() {
+    if (p + sizeof(T) > end) throw std::runtime_error("domain: truncated migration record");
+    T v;
+    std::memcpy(&v, p, sizeof(T));
+    p += sizeof(T);
+    return v;
+  }
+};
+
+// Personalised all-to-all of byte buffers: counts first, then the data.
+std::vector<char> alltoallv(const std::vector<std::vector<char>>& out, int size, std::vector<int>& recv_counts,
+                            std::vector<int>& recv_displs, std::int64_t& bytes_sent) {
+  std::vector<int> send_counts(size), send_displs(size);
+  std::vector<char> send;
+  for (int r = 0; r < size; ++r) {
+    send_displs[r] = static_cast<int>(send.size());
+    send_counts[r] = static_cast<int>(out[r].size());
+    send.insert(send.end(), out[r].begin(), out[r].end());
+  }
+  bytes_sent += static_cast<std::int64_t>(send.size());
+  recv_counts.assign(size, 0);
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  recv_displs.assign(size, 0);
+  int total = 0;
+  for (int r = 0; r < size; ++r) {
+    recv_displs[r] = total;
+    total += recv_counts[r];
+  }
+  std::vector<char> recv(std::max(total, 1));
+  MPI_Alltoallv(send.data(), send_counts.data(), send_displs.data(), MPI_BYTE, recv.data(), recv_counts.data(),
+                recv_displs.data(), MPI_BYTE, MPI_COMM_WORLD);
+  recv.resize(total);
+  return recv;
+}
+
+int pair_grain_b(std::uint64_t key) { return static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffu)); }
+int pair_grain_a(std::uint64_t key) { return static_cast<int>(key >> 32); }
+
+}  // namespace
+
+Domain::Domain(int grains) : n_(grains) {
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!initialised) throw std::logic_error("dem::Domain: MPI is not initialised");
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  if (size_ > grains)
+    throw ConfigError(cat("simulate: ", size_, " MPI ranks for ", grains,
+                          " grains; a decomposed run needs at least one grain per rank (use fewer ranks)"));
+  role_.assign(n_, kNone);
+  send_.assign(size_, {});
+  recv_.assign(size_, {});
+}
+
+int Domain::owner_of(double x) const {
+  return static_cast<int>(std::upper_bound(bounds_.begin(), bounds_.end(), x) - bounds_.begin());
+}
+
+void Domain::cut_slabs(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  bounds_.assign(size_ - 1, 0.0);
+  const size_t n = x.size();
+  for (int r = 1; r < size_; ++r) {
+    const size_t k = std::clamp<size_t>(static_cast<size_t>(r) * n / size_, 1, n - 1);
+    bounds_[r - 1] = 0.5 * (x[k - 1] + x[k]);
+  }
+}
+
+void Domain::set_roles(const std::vector<int>& owned, const std::vector<int>& ghosts) {
+  std::fill(role_.begin(), role_.end(), kNone);
+  owned_ = owned;
+  std::sort(owned_.begin(), owned_.end());
+  for (int i : owned_) role_[i] = kOwned;
+  for (int i : ghosts)
+    if (role_[i] == kNone) role_[i] = kGhost;
+  local_.clear();
+  for (int i = 0; i < n_; ++i)
+    if (role_[i] != kNone) local_.push_back(i);
+}
+
+void Domain::begin(const System& sys) {
+  if (static_cast<int>(sys.grains.size()) != n_) throw std::logic_error("dem::Domain: grain count changed");
+  std::vector<double> x(n_);
+  for (int i = 0; i < n_; ++i) x[i] = sys.grains[i].position.x();
+  cut_slabs(x);
+  std::vector<int> owned;
+  for (int i = 0; i < n_; ++i)
+    if (owner_of(x[i]) == rank_) owned.push_back(i);
+  for (auto& s : send_) s.clear();
+  for (auto& r : recv_) r.clear();
+  set_roles(owned, {});
+}
+
+void Domain::exchange(System& sys, std::vector<PairHistory>& history, double cutoff) {
+  Timer timer;
+  ++stats_.exchanges;
+  // Rebalancing: the slabs re-cut at the quantiles of the owned grains' x.
+  int mine = static_cast<int>(owned_.size()), most = 0;
+  MPI_Allreduce(&mine, &most, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (size_ > 1 && most > (1.0 + rebalance_tolerance) * n_ / size_) {
+    std::vector<double> x;
+    for (int i : owned_) x.push_back(sys.grains[i].position.x());
+    std::vector<int> counts(size_), displs(size_);
+    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    int total = 0;
+    for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
+    std::vector<double> all(std::max(total, 1));
+    MPI_Allgatherv(x.data(), mine, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    all.resize(total);
+    cut_slabs(all);  // sorted inside: the same bounds on every rank
+    ++stats_.rebalances;
+  }
+
+  // Migration: grains whose centre is now in another slab, with every shear history they are in.
+  std::vector<std::vector<char>> out(size_);
+  std::vector<int> owned;
+  std::vector<std::vector<const PairHistory*>> by_grain;  // histories of each leaving grain
+  std::vector<double> s(kState);
+  for (int i : owned_) {
+    const int dest = owner_of(sys.grains[i].position.x());
+    if (dest == rank_) {
+      owned.push_back(i);
+      continue;
+    }
+    Bytes b;
+    b.put<std::int32_t>(i);
+    pack_state(sys.grains[i], s.data());
+    b.put(s.data(), kState);
+    std::vector<const PairHistory*> hs;
+    for (const PairHistory& h : history)
+      if (pair_grain_a(h.key) == i || pair_grain_b(h.key) == i) hs.push_back(&h);
+    b.put<std::int32_t>(static_cast<std::int32_t>(hs.size()));
+    for (const PairHistory* h : hs) {
+      b.put<std::uint64_t>(h->key);
+      b.put<std::int32_t>(static_cast<std::int32_t>(h->entries.size()));
+      for (const ShearEntry& e : h->entries) {
+        b.put<std::uint32_t>(e.node);
+        b.put(e.force, 3);
+      }
+    }
+    out[dest].insert(out[dest].end(), b.data.begin(), b.data.end());
+    ++stats_.migrated;
+  }
+  std::vector<int> counts, displs;
+  std::vector<char> in = alltoallv(out, size_, counts, displs, stats_.exchange_bytes);
+  std::vector<PairHistory> arrived;
+  Reader rd{in.data(), in.data() + in.size()};
+  while (rd.p < rd.end) {
+    const int i = rd.get<std::int32_t>();
+    for (int k = 0; k < kState; ++k) s[k] = rd.get<double>();
+    unpack_state(s.data(), sys.grains[i]);
+    owned.push_back(i);
+    const int nh = rd.get<std::int32_t>();
+    for (int h = 0; h < nh; ++h) {
+      PairHistory ph;
+      ph.key = rd.get<std::uint64_t>();
+      const int ne = rd.get<std::int32_t>();
+      ph.entries.resize(ne);
+      for (auto& e : ph.entries) {
+        e.node = rd.get<std::uint32_t>();
+        for (double& f : e.force) f = rd.get<double>();
+      }
+      arrived.push_back(std::move(ph));
+    }
+  }
+  if (!arrived.empty()) {
+    // A pair evaluated on both sides of a boundary has the same history on both: keep one.
+    for (auto& h : arrived) history.push_back(std::move(h));
+    std::stable_sort(history.begin(), history.end(),
+                     [](const PairHistory& a, const PairHistory& b) { return a.key < b.key; });
+    history.erase(std::unique(history.begin(), history.end(),
+                              [](const PairHistory& a, const PairHistory& b) { return a.key == b.key; }),
+                  history.end());
+  }
+
+  // Ghost lists: every owned grain within the cut-off of another slab goes there.
+  for (auto& v : send_) v.clear();
+  for (auto& v : out) v.clear();
+  const double reach = cutoff * (1 + 1e-9);
+  std::sort(owned.begin(), owned.end());
+  for (int i : owned) {
+    const double x = sys.grains[i].position.x();
+    const int lo = owner_of(x - reach), hi = owner_of(x + reach);
+    for (int r = lo; r <= hi; ++r) {
+      if (r == rank_) continue;
+      send_[r].push_back(i);
+      Bytes b;
+      b.put<std::int32_t>(i);
+      pack_state(sys.grains[i], s.data());
+      b.put(s.data(), kState);
+      out[r].insert(out[r].end(), b.data.begin(), b.data.end());
+    }
+  }
+  in = alltoallv(out, size_, counts, displs, stats_.exchange_bytes);
+  std::vector<int> ghosts;
+  const size_t record = sizeof(std::int32_t) + kState * sizeof(double);
+  for (int r = 0; r < size_; ++r) {
+    recv_[r].clear();
+    Reader g{in.data() + displs[r], in.data() + displs[r] + counts[r]};
+    if (counts[r] % record) throw std::runtime_error("domain: ghost records of a wrong size");
+    while (g.p < g.end) {
+      const int i = g.get<std::int32_t>();
+      for (int k = 0; k < kState; ++k) s[k] = g.get<double>();
+      unpack_state(s.data(), sys.grains[i]);
+      recv_[r].push_back(i);
+      ghosts.push_back(i);
+    }
+  }
+  set_roles(owned, ghosts);
+  stats_.seconds_exchange += timer.seconds();
+}
+
+void Domain::update_ghosts(System& sys) {
+  if (size_ == 1) return;
+  Timer timer;
+  std::vector<MPI_Request> req;
+  std::vector<std::vector<double>> sendbuf(size_), recvbuf(size_);
+  for (int r = 0; r < size_; ++r) {
+    if (recv_[r].empty()) continue;
+    recvbuf[r].resize(recv_[r].size() * kState);
+    req.emplace_back();
+    MPI_Irecv(recvbuf[r].data(), static_cast<int>(recvbuf[r].size()), MPI_DOUBLE, r, kHaloTag, MPI_COMM_WORLD,
+              &req.back());
+  }
+  for (int r = 0; r < size_; ++r) {
+    if (send_[r].empty()) continue;
+    auto& b = sendbuf[r];
+    b.resize(send_[r].size() * kState);
+    for (size_t k = 0; k < send_[r].size(); ++k) pack_state(sys.grains[send_[r][k]], b.data() + k * kState);
+    req.emplace_back();
+    MPI_Isend(b.data(), static_cast<int>(b.size()), MPI_DOUBLE, r, kHaloTag, MPI_COMM_WORLD, &req.back());
+    ++stats_.halo_messages;
+    stats_.halo_bytes += static_cast<std::int64_t>(b.size() * sizeof(double));
+  }
+  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  for (int r = 0; r < size_; ++r)
+    for (size_t k = 0; k < recv_[r].size(); ++k) unpack_state(recvbuf[r].data() + k * kState, sys.grains[recv_[r][k]]);
+  stats_.seconds_halo += timer.seconds();
+}
+
+namespace {
+std::vector<double> owned_rows(const System& sys, const std::vector<int>& owned) {
+  std::vector<double> rows(owned.size() * (kState + 1));
+  for (size_t k = 0; k < owned.size(); ++k) {
+    rows[k * (kState + 1)] = owned[k];
+    pack_state(sys.grains[owned[k]], rows.data() + k * (kState + 1) + 1);
+  }
+  return rows;
+}
+}  // namespace
+
+void Domain::gather_to_root(System& sys) {
+  Timer timer;
+  const std::vector<double> mine = owned_rows(sys, owned_);
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(size_), displs(size_);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int total = 0;
+  std::vector<double> all;
+  if (root()) {
+    for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
+    all.resize(std::max(total, 1));
+  }
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  if (root()) {
+    if (total != n_ * (kState + 1))
+      throw std::logic_error(cat("dem::Domain: ", total / (kState + 1), " grains owned over the ranks, the system has ", n_));
+    for (int at = 0; at < total; at += kState + 1)
+      unpack_state(all.data() + at + 1, sys.grains[static_cast<size_t>(all[at])]);
+  }
+  stats_.seconds_reduce += timer.seconds();
+}
+
+void Domain::gather_all(System& sys) {
+  const std::vector<double> mine = owned_rows(sys, owned_);
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(size_), displs(size_);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
+  std::vector<double> all(std::max(total, 1));
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  for (int at = 0; at + kState + 1 <= total; at += kState + 1)
+    unpack_state(all.data() + at + 1, sys.grains[static_cast<size_t>(all[at])]);
+}
+
+bool Domain::any(bool v) const {
+  int in = v ? 1 : 0, out = 0;
+  MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
+  return out != 0;
+}
+
+void Domain::reduce_sum(double* v, int n) const {
+  Timer timer;
+  std::vector<double> out(n);
+  MPI_Reduce(v, out.data(), n, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  if (root()) std::copy(out.begin(), out.end(), v);
+  MPI_Bcast(v, n, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  const_cast<DomainStats&>(stats_).seconds_reduce += timer.seconds();
+}
+
+void Domain::reduce_max(double& value, int& tag1, int& tag2) const {
+  const double mine[3] = {value, static_cast<double>(tag1), static_cast<double>(tag2)};
+  std::vector<double> all(3 * size_);
+  MPI_Allgather(mine, 3, MPI_DOUBLE, all.data(), 3, MPI_DOUBLE, MPI_COMM_WORLD);
+  int best = 0;
+  for (int r = 1; r < size_; ++r)
+    if (all[3 * r] > all[3 * best]) best = r;
+  value = all[3 * best];
+  tag1 = static_cast<int>(all[3 * best + 1]);
+  tag2 = static_cast<int>(all[3 * best + 2]);
+}
+
+std::string Domain::broadcast(const std::string& text, int from) const {
+  int n = static_cast<int>(text.size());
+  MPI_Bcast(&n, 1, MPI_INT, from, MPI_COMM_WORLD);
+  std::string s = rank_ == from ? text : std::string(n, '\0');
+  MPI_Bcast(s.data(), n, MPI_CHAR, from, MPI_COMM_WORLD);
+  return s;
+}
+
+}  // namespace idem::dem
