@@ -2,7 +2,8 @@
 # the collapse column gives the serial trajectories bit for bit, grains migrating between the
 # slabs on the way; its observables (sums over grains, added per rank and then over ranks) agree
 # to 1e-12 relative, far above the 1e-16 of a changed summation order and far below any physics;
-# rank 0 alone writes the run; settings a decomposed run cannot honour are refused on every rank.
+# rank 0 alone writes the run; a run killed after a checkpoint restarts to the same bits on 2 ranks
+# or on 1; more ranks than grains are refused on every rank.
 source "$(dirname "$0")/lib.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 END=0.3   # s: the column has fallen and spread; grains have crossed the slab boundary
@@ -37,12 +38,41 @@ run "$BIN/simulate" -q --threads 1 assemblies/M01.h5 --set simulate.end_time=0.1
 h5diff -q serial01.h5 recut.h5 /particles >/dev/null 2>&1 \
   && pass "re-cut run: /particles identical to serial" || fail "re-cut run: /particles differ"
 
-# What a decomposed run cannot do yet is refused, by every rank, before any step.
-run mpirun -n 2 "$BIN/simulate" -q --threads 1 assemblies/M01.h5 --set simulate.end_time=0.001 \
-  --set simulate.checkpoint_interval=5 -o ck.h5
-expect_rc 1 "checkpoints of a decomposed run refused"
-expect_err "does not write checkpoints yet" "the refusal says why"
-[ -e ck.h5 ] && fail "a refused run left its output" || pass "no output for the refused run"
+# Checkpoints: a decomposed run interrupted after writing one, restarted on 2 ranks and on 1, ends
+# where the uninterrupted serial run does, bit for bit (rank 0 writes the serial checkpoint).
+long=(--set simulate.end_time=$END --set simulate.checkpoint_interval=0.002)
+mpirun -n 2 "$BIN/simulate" -q --threads 1 assemblies/M01.h5 "${long[@]}" -o killed.h5 >out.txt 2>err.txt &
+job=$!
+for i in $(seq 1 400); do [ -f killed.checkpoint.h5 ] && break; sleep 0.05; done
+sleep 0.5
+# SIGINT to mpirun reaches both ranks; they stop together at one step (the interrupt is taken in
+# the per-step reduction: no rank is left waiting in a collective) and leave the checkpoint. Each
+# rank exits 130; mpirun itself reports 1 for a job it was asked to stop.
+kill -INT $job 2>/dev/null; wait $job; RC=$?
+[ "$RC" -ne 0 ] && pass "the interrupted job exits non-zero ($RC)" || fail "the interrupted job exited 0"
+for r in 0 1; do
+  grep -qF "simulate[$r]: interrupted; finished outputs are kept" err.txt \
+    && pass "rank $r stopped on the interrupt" || fail "rank $r did not report the interrupt: $(head -3 err.txt)"
+done
+if [ -f killed.checkpoint.h5 ] && [ ! -f killed.h5 ]; then
+  pass "interrupted after a checkpoint, before the end"
+  cp killed.checkpoint.h5 again.checkpoint.h5
+  run mpirun -n 2 "$BIN/simulate" -q --threads 1 assemblies/M01.h5 "${long[@]}" --restart killed.checkpoint.h5 -o killed.h5
+  expect_rc 0 "restart on 2 ranks"
+  h5diff -q serial.h5 killed.h5 /particles >/dev/null 2>&1 \
+    && pass "restart on 2 ranks: /particles identical to the uninterrupted serial run" || fail "restart on 2 ranks: /particles differ"
+  h5diff -q -p 1e-12 serial.h5 killed.h5 /observables >/dev/null 2>&1 \
+    && pass "restart on 2 ranks: /observables within 1e-12" || fail "restart on 2 ranks: /observables differ"
+  [ -f killed.checkpoint.h5 ] && fail "the checkpoint was left after the run completed" || pass "checkpoint removed at the end"
+  run "$BIN/simulate" -q --threads 1 assemblies/M01.h5 "${long[@]}" --restart again.checkpoint.h5 -o again.h5
+  expect_rc 0 "the same checkpoint restarted on 1 rank"
+  h5diff -q serial.h5 again.h5 /particles >/dev/null 2>&1 \
+    && pass "restart on 1 rank: /particles identical" || fail "restart on 1 rank: /particles differ"
+else
+  fail "no checkpoint before the kill (or the run finished first)"
+fi
+
+# Refused on every rank, before any step.
 run mpirun -n 2 "$BIN/simulate" -q --threads 1 "$SRC/configs/scenes/sphere_on_wall.yaml" -o one.h5
 expect_rc 1 "more ranks than grains refused"
 expect_err "2 MPI ranks for 1 grains" "the refusal names the counts"

@@ -339,6 +339,45 @@ void Domain::gather_all(System& sys) {
     unpack_state(all.data() + at + 1, sys.grains[static_cast<size_t>(all[at])]);
 }
 
+void Domain::gather_histories(std::vector<PairHistory>& history) const {
+  Bytes b;
+  for (const PairHistory& h : history) {
+    b.put<std::uint64_t>(h.key);
+    b.put<std::int32_t>(static_cast<std::int32_t>(h.entries.size()));
+    for (const ShearEntry& e : h.entries) {
+      b.put<std::uint32_t>(e.node);
+      b.put(e.force, 3);
+    }
+  }
+  int count = static_cast<int>(b.data.size());
+  std::vector<int> counts(size_), displs(size_);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int total = 0;
+  std::vector<char> all;
+  if (root()) {
+    for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
+    all.resize(std::max(total, 1));
+  }
+  MPI_Gatherv(b.data.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+  if (!root()) return;
+  history.clear();
+  Reader rd{all.data(), all.data() + total};
+  while (rd.p < rd.end) {
+    PairHistory ph;
+    ph.key = rd.get<std::uint64_t>();
+    ph.entries.resize(rd.get<std::int32_t>());
+    for (auto& e : ph.entries) {
+      e.node = rd.get<std::uint32_t>();
+      for (double& f : e.force) f = rd.get<double>();
+    }
+    history.push_back(std::move(ph));
+  }
+  std::stable_sort(history.begin(), history.end(), [](const PairHistory& x, const PairHistory& y) { return x.key < y.key; });
+  history.erase(std::unique(history.begin(), history.end(),
+                            [](const PairHistory& x, const PairHistory& y) { return x.key == y.key; }),
+                history.end());
+}
+
 bool Domain::any(bool v) const {
   int in = v ? 1 : 0, out = 0;
   MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);

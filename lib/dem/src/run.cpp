@@ -245,9 +245,6 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
   sum.time_step = dt_;
   sum.critical_step = critical_;
   const std::int64_t total_steps = static_cast<std::int64_t>(std::ceil(time_.end_time / dt_ - 1e-9));
-  if (domain_ && settings_.checkpoint_interval > 0)
-    throw ConfigError("simulate.checkpoint_interval: a run decomposed over MPI ranks does not write checkpoints yet; "
-                      "set it to 0 or run on one rank");
   if (engine_.step_count == 0) {
     engine_.compute_forces(dt_);  // forces and stats at t = 0 for the first frame
     reduce_step(0);
@@ -313,7 +310,9 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
     // Decomposed, the interrupt is taken in reduce_step on every rank at once, not here.
     if (domain_) progress.count();
     else progress.advance();
-    if (settings_.checkpoint_interval > 0 && since_checkpoint.seconds() >= 60.0 * settings_.checkpoint_interval) {
+    bool due = settings_.checkpoint_interval > 0 && since_checkpoint.seconds() >= 60.0 * settings_.checkpoint_interval;
+    if (domain_ && settings_.checkpoint_interval > 0) due = domain_->any(due);  // the ranks' clocks differ
+    if (due) {
       save_checkpoint(checkpoint, config_text);
       since_checkpoint.restart();
     }
@@ -395,6 +394,17 @@ constexpr const char* kCheckpointSchema = "idem/checkpoint";
 }
 
 void Runner::save_checkpoint(const std::string& path, const std::string& config_text) const {
+  // Decomposed: rank 0 gathers every grain's state and every shear history and writes the file
+  // (the same file a serial run writes at that step; restore() reads it on every rank).
+  std::vector<PairHistory> gathered;
+  const std::vector<PairHistory>* histories = &const_cast<Engine&>(engine_).history();
+  if (domain_) {
+    domain_->gather_to_root(sys_);
+    gathered = *histories;
+    domain_->gather_histories(gathered);
+    histories = &gathered;
+    if (!domain_->root()) return;
+  }
   h5::File f = h5::File::create(path);
   f.write_info({kCheckpointSchema, "1.0", "simulate", config_text, ""});
   auto& r = f.root();
@@ -430,7 +440,7 @@ void Runner::save_checkpoint(const std::string& path, const std::string& config_
   std::vector<std::int64_t> offsets{0};
   std::vector<std::uint32_t> nodes;
   std::vector<std::array<double, 3>> forces;
-  for (const auto& h : const_cast<Engine&>(engine_).history()) {
+  for (const auto& h : *histories) {
     keys.push_back(h.key);
     for (const auto& e : h.entries) {
       nodes.push_back(e.node);
@@ -466,7 +476,6 @@ void Runner::save_checkpoint(const std::string& path, const std::string& config_
 }
 
 void Runner::restore(const std::string& path, const std::string& config_text) {
-  if (domain_) throw ConfigError("--restart: a run decomposed over MPI ranks cannot restart from a checkpoint yet");
   h5::File f = h5::File::open(path, kCheckpointSchema, 1);
   const auto& r = f.root();
   if (f.read_info().config != config_text)
@@ -532,7 +541,9 @@ void Runner::restore(const std::string& path, const std::string& config_text) {
   rec_.observable_time = r.read<double>("recording/observable_time");
   for (size_t k = 0; k < rec_.observable_names.size(); ++k)
     rec_.observable_values[k] = r.read<double>("recording/observable_" + rec_.observable_names[k]);
-  // The engine's forces, stats and derived state are recomputed in the next step.
+  // The engine's forces, stats and derived state are recomputed in the next step; decomposed,
+  // every rank read the whole state, and the slabs are cut afresh from it.
+  if (domain_) set_domain(domain_);
   log::info("restarting from ", path, " at step ", engine_.step_count, " (t = ", engine_.time, " s)");
 }
 

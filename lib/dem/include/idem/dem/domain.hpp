@@ -77,6 +77,10 @@ class Domain {
   // Rank 0's System gets every grain's current state (the others' are unchanged); collective.
   void gather_to_root(System& sys);
 
+  // Rank 0 gets every rank's shear histories merged (sorted by key, one per pair; others
+  // unchanged); collective. For checkpoints.
+  void gather_histories(std::vector<PairHistory>& history) const;
+
   // True on every rank when `v` is true on any (collective).
   bool any(bool v) const;
   // Element-wise sums over ranks, the same bits on every rank (collective).

@@ -14,7 +14,9 @@
 // and the observables are reduced over the ranks (every rank takes the same decision, so an
 // error is raised on all of them at once, as is an interrupt), frames are gathered on rank 0,
 // which alone holds the recording and writes the run; at the end every rank has the whole final
-// state. Checkpoints of decomposed runs are not written yet (ConfigError).
+// state. A decomposed run's checkpoint is the serial one (rank 0 gathers the states and the shear
+// histories and writes it, when any rank's clock says it is due); a restart reads it on every
+// rank and cuts the slabs afresh, so a run may even restart on another number of ranks.
 //
 // Checkpoints hold the whole state (grains, shear histories, frames and observables recorded so
 // far) in double precision, so a restart continues to the same bits as an uninterrupted run.
