@@ -94,6 +94,15 @@
 //   the subtraction): contact +0.0196 s, peak −10.1 %, leader +1.1 %: the delay shrinks with h.
 //   No run tumbles by 0.25 s: the pair still touches and drifts sideways (0.03–0.14 cm), where
 //   the reference has them side by side at 0.249 s.
+//   The reference's single-sphere phase, against a bound: a sphere released from rest in an
+//   unbounded fluid with Schiller–Naumann drag, C_m = ½ and no history force (an upper bound on
+//   its speed: the Basset force and the box's walls both slow it) has 4.43, 8.57, 10.96 cm/s at
+//   0.02, 0.05, 0.10 s and 11.54 terminal; the reference leader has 3.71, 8.01, 11.04 (and 12.27
+//   at 0.15 s, when the follower's approach pushes it). At 0.1 s the reference sits on the bound,
+//   so it lacks the history and wall drag a real sphere has there (several %); this run's leader
+//   (9.96) is 9 % under the bound. Part of the 10–12 % deficit is therefore the reference's; how
+//   much needs a resolved transient reference (e.g. ten Cate et al. 2002, Phys. Fluids 14, 4012;
+//   not in ../shared/reference). The tolerances above are left as derived.
 #include <gtest/gtest.h>
 
 #include <algorithm>
