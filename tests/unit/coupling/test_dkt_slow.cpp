@@ -96,7 +96,7 @@
 //   the reference has them side by side at 0.249 s.
 //   The reference's single-sphere phase, against a bound: a sphere released from rest in an
 //   unbounded fluid with Schiller–Naumann drag, C_m = ½ and no history force (an upper bound on
-//   its speed: the Basset force and the box's walls both slow it) has 4.43, 8.57, 10.96 cm/s at
+//   its speed, to Schiller–Naumann's ~5 %: the Basset force and the walls both slow it) has 4.43, 8.57, 10.96 cm/s at
 //   0.02, 0.05, 0.10 s and 11.54 terminal; the reference leader has 3.71, 8.01, 11.04 (and 12.27
 //   at 0.15 s, when the follower's approach pushes it). At 0.1 s the reference sits on the bound,
 //   so it lacks the history and wall drag a real sphere has there (several %); this run's leader
