@@ -56,6 +56,13 @@ idem_cli_test(simulate_wet)
 idem_unit_test(test_sweep SOURCES unit/sweep/test_sweep.cpp DEPENDS idem::sweep)
 idem_cli_test(sweep_mpi LABELS mpi TIMEOUT 600)
 idem_cli_test(simulate_mpi LABELS mpi TIMEOUT 600)
+# The distributed Poisson solver on 2 ranks (its own main initialises MPI).
+add_executable(test_poisson_mpi unit/cfd/test_poisson_mpi.cpp)
+target_link_libraries(test_poisson_mpi PRIVATE idem::cfd MPI::MPI_C GTest::gtest)
+target_compile_definitions(test_poisson_mpi PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+add_test(NAME mpi.poisson COMMAND ${MPIEXEC_EXECUTABLE} -n 2 $<TARGET_FILE:test_poisson_mpi>)
+set_tests_properties(mpi.poisson PROPERTIES LABELS "unit;mpi" TIMEOUT 300
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 set_tests_properties(cli.fluid_xdmf PROPERTIES SKIP_RETURN_CODE 77)
 idem_unit_test(test_levelset_shapes SOURCES unit/levelset/test_mass_properties.cpp unit/levelset/test_nodes.cpp
                unit/levelset/test_morphology.cpp unit/levelset/test_grain_files.cpp unit/levelset/test_edt_build.cpp

@@ -7,34 +7,30 @@
 #include <tbb/parallel_reduce.h>
 
 #include <cmath>
+#include <memory>
 #include <mutex>
 
 #include "idem/core/error.hpp"
 #include "idem/core/parallel.hpp"
 #include "idem/core/strings.hpp"
+#include "fft_planes.hpp"
 
 namespace idem::cfd {
 
 namespace {
-
 constexpr double kPi = 3.14159265358979323846;
-
-bool is_dirichlet_lo(PoissonAxis a) {
-  return a == PoissonAxis::kDirichletDirichlet || a == PoissonAxis::kDirichletNeumann;
-}
-bool is_dirichlet_hi(PoissonAxis a) {
-  return a == PoissonAxis::kDirichletDirichlet || a == PoissonAxis::kNeumannDirichlet;
-}
-
-// FFTW's planner is not thread-safe: every plan in the process is made under this lock.
-std::mutex& planner_mutex() {
-  static std::mutex m;
-  return m;
-}
 
 // FFTW's parallel loops run as TBB tasks, so they obey idem's --threads like every other loop.
 void tbb_parallel_loop(void* (*work)(char*), char* jobdata, size_t elsize, int njobs, void*) {
   tbb::parallel_for(0, njobs, [&](int i) { work(jobdata + elsize * static_cast<size_t>(i)); });
+}
+}  // namespace
+
+namespace detail {
+
+std::mutex& planner_mutex() {
+  static std::mutex m;
+  return m;
 }
 
 void init_fftw_threads() {
@@ -45,6 +41,162 @@ void init_fftw_threads() {
     fftw_threads_set_callback(tbb_parallel_loop, nullptr);
   });
 }
+
+PlaneTransforms::PlaneTransforms(int nx, int ny, int planes, const std::array<PoissonAxis, 3>& axes, unsigned flags,
+                                 double* buf)
+    : nx_(nx), n_(static_cast<std::size_t>(nx) * ny * planes), buf_(buf) {
+  const int nz_ = planes;
+  const std::size_t modes_ = static_cast<std::size_t>(nx) * ny;
+  // Along x with walls at both ends (the common case) the DCT-II/III pair is computed through a
+  // real FFT of the even-odd reordered line (Makhoul 1980): the same values as FFTW's REDFT10/01
+  // and the same scale, without the scratch buffer FFTW's r2r plans allocate on every call.
+  dct_x_ = nx > 1 && axes[0] == PoissonAxis::kNeumannNeumann;
+  std::vector<int> dims;
+  std::vector<fftw_r2r_kind> fwd, bwd;
+  std::vector<fftw_iodim> loops;  // the lines each FFTW transform runs over
+  double norm = 1.0;
+  auto kinds = [&](PoissonAxis axis, int n) {
+    switch (axis) {
+      case PoissonAxis::kPeriodic: fwd.push_back(FFTW_R2HC); bwd.push_back(FFTW_HC2R); norm *= n; break;
+      case PoissonAxis::kNeumannNeumann: fwd.push_back(FFTW_REDFT10); bwd.push_back(FFTW_REDFT01); norm *= 2.0 * n; break;
+      case PoissonAxis::kDirichletDirichlet: fwd.push_back(FFTW_RODFT10); bwd.push_back(FFTW_RODFT01); norm *= 2.0 * n; break;
+      case PoissonAxis::kNeumannDirichlet: fwd.push_back(FFTW_REDFT11); bwd.push_back(FFTW_REDFT11); norm *= 2.0 * n; break;
+      case PoissonAxis::kDirichletNeumann: fwd.push_back(FFTW_RODFT11); bwd.push_back(FFTW_RODFT11); norm *= 2.0 * n; break;
+    }
+  };
+  // FFTW transforms: y, and x unless it goes through the reordered FFT.
+  std::vector<fftw_iodim> tdims;
+  if (ny > 1) {
+    tdims.push_back({ny, nx, nx});
+    kinds(axes[1], ny);
+  }
+  if (nx > 1 && !dct_x_) {
+    tdims.push_back({nx, 1, 1});
+    kinds(axes[0], nx);
+  }
+  if (dct_x_) {
+    loops.push_back({nx, 1, 1});  // y lines at every x
+    norm *= 2.0 * nx;
+  }
+  loops.push_back({nz_, static_cast<int>(modes_), static_cast<int>(modes_)});
+  rank_ = static_cast<int>(tdims.size());
+  scale_ = 1.0 / norm;
+  std::lock_guard<std::mutex> lock(planner_mutex());
+  init_fftw_threads();
+  fftw_plan_with_nthreads(thread_count());
+  if (rank_ > 0) {
+    fwd_ = fftw_plan_guru_r2r(rank_, tdims.data(), static_cast<int>(loops.size()), loops.data(), buf_, buf_,
+                              fwd.data(), flags);
+    bwd_ = fftw_plan_guru_r2r(rank_, tdims.data(), static_cast<int>(loops.size()), loops.data(), buf_, buf_,
+                              bwd.data(), flags);
+    if (!fwd_ || !bwd_) throw Error(ExitCode::kNumerical, "FFTW could not plan the pressure transforms");
+  }
+  if (dct_x_) {
+    work_ = static_cast<double*>(fftw_malloc(sizeof(double) * n_));
+    if (!work_) throw std::bad_alloc();
+    const fftw_r2r_kind r2hc = FFTW_R2HC, hc2r = FFTW_HC2R;
+    const int lines = static_cast<int>(n_ / nx);
+    r2hc_ = fftw_plan_many_r2r(1, &nx_, lines, work_, nullptr, 1, nx, work_, nullptr, 1, nx, &r2hc, flags);
+    hc2r_ = fftw_plan_many_r2r(1, &nx_, lines, work_, nullptr, 1, nx, work_, nullptr, 1, nx, &hc2r, flags);
+    if (!r2hc_ || !hc2r_) throw Error(ExitCode::kNumerical, "FFTW could not plan the pressure transforms");
+    cos_.resize(nx);
+    sin_.resize(nx);
+    for (int k = 0; k < nx; ++k) {
+      cos_[k] = std::cos(kPi * k / (2.0 * nx));
+      sin_[k] = std::sin(kPi * k / (2.0 * nx));
+    }
+  }
+}
+
+PlaneTransforms::~PlaneTransforms() {
+  std::lock_guard<std::mutex> lock(planner_mutex());
+  for (fftw_plan p : {fwd_, bwd_, r2hc_, hc2r_})
+    if (p) fftw_destroy_plan(p);
+  if (work_) fftw_free(work_);
+}
+
+void PlaneTransforms::forward() {
+  if (dct_x_) dct2_x();
+  if (rank_ > 0) fftw_execute(fwd_);
+}
+
+void PlaneTransforms::backward() {
+  if (rank_ > 0) fftw_execute(bwd_);
+  if (dct_x_) dct3_x();
+}
+
+  // FFTW's REDFT10 along every x line of buf_: Y_k = 2 Re(e^{−iπk/2n} V_k), V the DFT of the
+  // line reordered as x_0, x_2, x_4, …, x_5, x_3, x_1.
+void PlaneTransforms::dct2_x() {
+    const int n = nx_;
+    const std::size_t lines = n_ / n;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t l = r.begin(); l != r.end(); ++l) {
+        const double* x = buf_ + l * n;
+        double* v = work_ + l * n;
+        for (int j = 0; 2 * j < n; ++j) v[j] = x[2 * j];
+        for (int j = 0; 2 * j + 1 < n; ++j) v[n - 1 - j] = x[2 * j + 1];
+      }
+    });
+    fftw_execute(r2hc_);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t l = r.begin(); l != r.end(); ++l) {
+        const double* hc = work_ + l * n;  // halfcomplex: Re V_k at k, Im V_k at n − k
+        double* y = buf_ + l * n;
+        y[0] = 2.0 * hc[0];
+        for (int k = 1; k < n; ++k) {
+          double re, im;
+          if (2 * k < n) {
+            re = hc[k];
+            im = hc[n - k];
+          } else if (2 * k == n) {
+            re = hc[k];
+            im = 0.0;
+          } else {  // V_k = conj(V_{n−k})
+            re = hc[n - k];
+            im = -hc[k];
+          }
+          y[k] = 2.0 * (cos_[k] * re + sin_[k] * im);
+        }
+      }
+    });
+  }
+  // FFTW's REDFT01 (2n times the inverse of dct2_x): V_k = e^{iπk/2n} (Y_k − i Y_{n−k})/2,
+  // inverse real FFT, and the line put back in order.
+void PlaneTransforms::dct3_x() {
+    const int n = nx_;
+    const std::size_t lines = n_ / n;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t l = r.begin(); l != r.end(); ++l) {
+        const double* y = buf_ + l * n;
+        double* hc = work_ + l * n;
+        hc[0] = 0.5 * y[0];
+        for (int k = 1; 2 * k <= n; ++k) {
+          const double zr = 0.5 * y[k], zi = -0.5 * y[n - k];
+          hc[k] = cos_[k] * zr - sin_[k] * zi;
+          if (2 * k < n) hc[n - k] = sin_[k] * zr + cos_[k] * zi;
+        }
+      }
+    });
+    fftw_execute(hc2r_);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t l = r.begin(); l != r.end(); ++l) {
+        const double* v = work_ + l * n;
+        double* x = buf_ + l * n;
+        for (int j = 0; 2 * j < n; ++j) x[2 * j] = 2.0 * v[j];
+        for (int j = 0; 2 * j + 1 < n; ++j) x[2 * j + 1] = 2.0 * v[n - 1 - j];
+      }
+    });
+  }
+
+
+}  // namespace detail
+
+namespace {
+using detail::init_fftw_threads;
+using detail::is_dirichlet_hi;
+using detail::is_dirichlet_lo;
+using detail::planner_mutex;
 
 // Row-major [z][y][x] index helpers.
 struct Dims {
@@ -150,72 +302,14 @@ class FftTridiagonalPoisson final : public PoissonSolver {
   FftTridiagonalPoisson(const Grid& grid, const std::array<PoissonAxis, 3>& axes, const std::string& planner)
       : nz_(grid.cells[2]) {
     const int nx = grid.cells[0], ny = grid.cells[1];
-    nx_ = nx;
     modes_ = static_cast<std::size_t>(nx) * ny;
     n_ = modes_ * nz_;
     buf_ = static_cast<double*>(fftw_malloc(sizeof(double) * n_));
     if (!buf_) throw std::bad_alloc();
     std::fill(buf_, buf_ + n_, 0.0);
     const unsigned flags = (planner == "measure" ? FFTW_MEASURE : FFTW_ESTIMATE);
-    // Along x with walls at both ends (the common case) the DCT-II/III pair is computed through a
-    // real FFT of the even-odd reordered line (Makhoul 1980): the same values as FFTW's REDFT10/01
-    // and the same scale, without the scratch buffer FFTW's r2r plans allocate on every call.
-    dct_x_ = nx > 1 && axes[0] == PoissonAxis::kNeumannNeumann;
-    std::vector<int> dims;
-    std::vector<fftw_r2r_kind> fwd, bwd;
-    std::vector<fftw_iodim> loops;  // the lines each FFTW transform runs over
-    double norm = 1.0;
-    auto kinds = [&](PoissonAxis axis, int n) {
-      switch (axis) {
-        case PoissonAxis::kPeriodic: fwd.push_back(FFTW_R2HC); bwd.push_back(FFTW_HC2R); norm *= n; break;
-        case PoissonAxis::kNeumannNeumann: fwd.push_back(FFTW_REDFT10); bwd.push_back(FFTW_REDFT01); norm *= 2.0 * n; break;
-        case PoissonAxis::kDirichletDirichlet: fwd.push_back(FFTW_RODFT10); bwd.push_back(FFTW_RODFT01); norm *= 2.0 * n; break;
-        case PoissonAxis::kNeumannDirichlet: fwd.push_back(FFTW_REDFT11); bwd.push_back(FFTW_REDFT11); norm *= 2.0 * n; break;
-        case PoissonAxis::kDirichletNeumann: fwd.push_back(FFTW_RODFT11); bwd.push_back(FFTW_RODFT11); norm *= 2.0 * n; break;
-      }
-    };
-    // FFTW transforms: y, and x unless it goes through the reordered FFT.
-    std::vector<fftw_iodim> tdims;
-    if (ny > 1) {
-      tdims.push_back({ny, nx, nx});
-      kinds(axes[1], ny);
-    }
-    if (nx > 1 && !dct_x_) {
-      tdims.push_back({nx, 1, 1});
-      kinds(axes[0], nx);
-    }
-    if (dct_x_) {
-      loops.push_back({nx, 1, 1});  // y lines at every x
-      norm *= 2.0 * nx;
-    }
-    loops.push_back({nz_, static_cast<int>(modes_), static_cast<int>(modes_)});
-    rank_ = static_cast<int>(tdims.size());
-    scale_ = 1.0 / norm;
-    std::lock_guard<std::mutex> lock(planner_mutex());
-    init_fftw_threads();
-    fftw_plan_with_nthreads(thread_count());
-    if (rank_ > 0) {
-      fwd_ = fftw_plan_guru_r2r(rank_, tdims.data(), static_cast<int>(loops.size()), loops.data(), buf_, buf_,
-                                fwd.data(), flags);
-      bwd_ = fftw_plan_guru_r2r(rank_, tdims.data(), static_cast<int>(loops.size()), loops.data(), buf_, buf_,
-                                bwd.data(), flags);
-      if (!fwd_ || !bwd_) throw Error(ExitCode::kNumerical, "FFTW could not plan the pressure transforms");
-    }
-    if (dct_x_) {
-      work_ = static_cast<double*>(fftw_malloc(sizeof(double) * n_));
-      if (!work_) throw std::bad_alloc();
-      const fftw_r2r_kind r2hc = FFTW_R2HC, hc2r = FFTW_HC2R;
-      const int lines = static_cast<int>(n_ / nx);
-      r2hc_ = fftw_plan_many_r2r(1, &nx_, lines, work_, nullptr, 1, nx, work_, nullptr, 1, nx, &r2hc, flags);
-      hc2r_ = fftw_plan_many_r2r(1, &nx_, lines, work_, nullptr, 1, nx, work_, nullptr, 1, nx, &hc2r, flags);
-      if (!r2hc_ || !hc2r_) throw Error(ExitCode::kNumerical, "FFTW could not plan the pressure transforms");
-      cos_.resize(nx);
-      sin_.resize(nx);
-      for (int k = 0; k < nx; ++k) {
-        cos_[k] = std::cos(kPi * k / (2.0 * nx));
-        sin_[k] = std::sin(kPi * k / (2.0 * nx));
-      }
-    }
+    transforms_ = std::make_unique<detail::PlaneTransforms>(nx, ny, nz_, axes, flags, buf_);
+    scale_ = transforms_->scale();
     std::fill(buf_, buf_ + n_, 0.0);
     // The tridiagonal system of each mode: off-diagonals a = 1/h_z², diagonal λ_xy − 2a with the
     // end closures (Neumann +a, Dirichlet −a). Thomas factors, stored [z][mode].
@@ -257,19 +351,15 @@ class FftTridiagonalPoisson final : public PoissonSolver {
   }
 
   ~FftTridiagonalPoisson() override {
-    std::lock_guard<std::mutex> lock(planner_mutex());
-    for (fftw_plan p : {fwd_, bwd_, r2hc_, hc2r_})
-      if (p) fftw_destroy_plan(p);
+    transforms_.reset();
     fftw_free(buf_);
-    if (work_) fftw_free(work_);
   }
 
   double* rhs() override { return buf_; }
   bool singular() const override { return singular_; }
 
   void solve() override {
-    if (dct_x_) dct2_x();
-    if (rank_ > 0) fftw_execute(fwd_);
+    transforms_->forward();
     double* d = buf_;
     const std::size_t modes = modes_;
     const int nz = nz_;
@@ -305,85 +395,14 @@ class FftTridiagonalPoisson final : public PoissonSolver {
       for (int k = 0; k < nz; ++k) sum += d[static_cast<std::size_t>(k) * modes + pinned_mode_];
       for (int k = 0; k < nz; ++k) d[static_cast<std::size_t>(k) * modes + pinned_mode_] -= sum / nz;
     }
-    if (rank_ > 0) fftw_execute(bwd_);
-    if (dct_x_) dct3_x();
+    transforms_->backward();
   }
 
  private:
-  // FFTW's REDFT10 along every x line of buf_: Y_k = 2 Re(e^{−iπk/2n} V_k), V the DFT of the
-  // line reordered as x_0, x_2, x_4, …, x_5, x_3, x_1.
-  void dct2_x() {
-    const int n = nx_;
-    const std::size_t lines = n_ / n;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t l = r.begin(); l != r.end(); ++l) {
-        const double* x = buf_ + l * n;
-        double* v = work_ + l * n;
-        for (int j = 0; 2 * j < n; ++j) v[j] = x[2 * j];
-        for (int j = 0; 2 * j + 1 < n; ++j) v[n - 1 - j] = x[2 * j + 1];
-      }
-    });
-    fftw_execute(r2hc_);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t l = r.begin(); l != r.end(); ++l) {
-        const double* hc = work_ + l * n;  // halfcomplex: Re V_k at k, Im V_k at n − k
-        double* y = buf_ + l * n;
-        y[0] = 2.0 * hc[0];
-        for (int k = 1; k < n; ++k) {
-          double re, im;
-          if (2 * k < n) {
-            re = hc[k];
-            im = hc[n - k];
-          } else if (2 * k == n) {
-            re = hc[k];
-            im = 0.0;
-          } else {  // V_k = conj(V_{n−k})
-            re = hc[n - k];
-            im = -hc[k];
-          }
-          y[k] = 2.0 * (cos_[k] * re + sin_[k] * im);
-        }
-      }
-    });
-  }
-  // FFTW's REDFT01 (2n times the inverse of dct2_x): V_k = e^{iπk/2n} (Y_k − i Y_{n−k})/2,
-  // inverse real FFT, and the line put back in order.
-  void dct3_x() {
-    const int n = nx_;
-    const std::size_t lines = n_ / n;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t l = r.begin(); l != r.end(); ++l) {
-        const double* y = buf_ + l * n;
-        double* hc = work_ + l * n;
-        hc[0] = 0.5 * y[0];
-        for (int k = 1; 2 * k <= n; ++k) {
-          const double zr = 0.5 * y[k], zi = -0.5 * y[n - k];
-          hc[k] = cos_[k] * zr - sin_[k] * zi;
-          if (2 * k < n) hc[n - k] = sin_[k] * zr + cos_[k] * zi;
-        }
-      }
-    });
-    fftw_execute(hc2r_);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t l = r.begin(); l != r.end(); ++l) {
-        const double* v = work_ + l * n;
-        double* x = buf_ + l * n;
-        for (int j = 0; 2 * j < n; ++j) x[2 * j] = 2.0 * v[j];
-        for (int j = 0; 2 * j + 1 < n; ++j) x[2 * j + 1] = 2.0 * v[n - 1 - j];
-      }
-    });
-  }
-
   int nz_;
-  int nx_ = 1;
-  bool dct_x_ = false;
-  double* work_ = nullptr;
-  fftw_plan r2hc_ = nullptr, hc2r_ = nullptr;
-  std::vector<double> cos_, sin_;
+  std::unique_ptr<detail::PlaneTransforms> transforms_;
   std::size_t modes_ = 0, n_ = 0, pinned_mode_ = 0;
   double* buf_ = nullptr;
-  fftw_plan fwd_ = nullptr, bwd_ = nullptr;
-  int rank_ = 0;
   double scale_ = 1.0, a_ = 0.0;
   std::vector<double> cp_, inv_;
   bool singular_ = false;
