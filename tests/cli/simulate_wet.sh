@@ -85,10 +85,41 @@ else
   echo "skip: no XDMF reader for the ParaView check"
 fi
 
+# Checkpoints: a wet run interrupted after writing one (fluid, coupling memory, held loads and the
+# fluid frames so far) and restarted ends with the grains, observables, fluid fields and parameters
+# of the run never stopped, bit for bit; a dry run's checkpoint is refused for it.
+long=(--threads 1 --set simulate.end_time=0.4 --set simulate.checkpoint_interval=0.002)
+"$BIN/simulate" -q "$SCENE" "${long[@]}" -o ck/whole.h5 2>/dev/null
+"$BIN/simulate" -q "$SCENE" "${long[@]}" -o ck/cut.h5 >out.txt 2>err.txt &
+job=$!
+for i in $(seq 1 400); do [ -f ck/cut.checkpoint.h5 ] && break; sleep 0.05; done
+sleep 1
+kill -INT $job 2>/dev/null; wait $job; RC=$?
+if [ "$RC" -eq 130 ] && [ -f ck/cut.checkpoint.h5 ] && [ ! -f ck/cut.h5 ]; then
+  pass "interrupted after a checkpoint (exit 130), before the end"
+  run "$BIN/simulate" -q "$SCENE" "${long[@]}" --restart ck/cut.checkpoint.h5 -o ck/cut.h5
+  expect_rc 0 "restart of the wet run"
+  for d in /particles /observables /fields /parameters; do
+    h5diff -q ck/whole.h5 ck/cut.h5 $d >/dev/null 2>&1 && pass "restart reproduces $d bit for bit" \
+      || fail "restart differs in $d: $(h5diff ck/whole.h5 ck/cut.h5 $d 2>&1 | head -3)"
+  done
+  [ -f ck/cut.checkpoint.h5 ] && fail "checkpoint left after the run" || pass "checkpoint removed at the end"
+else
+  fail "no checkpoint before the interrupt (rc $RC) or the run finished first"
+fi
+"$BIN/simulate" -q --threads 1 "$SRC/configs/scenes/sphere_on_wall.yaml" --set simulate.end_time=0.2 \
+  --set simulate.checkpoint_interval=0.0005 -o ck/dry.h5 >/dev/null 2>&1 &
+job=$!
+for i in $(seq 1 200); do [ -f ck/dry.checkpoint.h5 ] && break; sleep 0.02; done
+kill -INT $job 2>/dev/null; wait $job
+if [ -f ck/dry.checkpoint.h5 ]; then
+  run "$BIN/simulate" -q "$SCENE" "${long[@]}" --restart ck/dry.checkpoint.h5 -o ck/mixed.h5
+  [ "$RC" -ne 0 ] && pass "a dry run's checkpoint refused for a wet run (exit $RC)" || fail "a dry checkpoint restarted a wet run"
+else
+  echo "skip: the dry run ended before its first checkpoint"
+fi
+
 # Refusals: exit 1 (configuration) or 3 (numerical), nothing written.
-run "$BIN/simulate" "$SCENE" --set simulate.checkpoint_interval=1 -o runs/bad.h5
-expect_rc 1 "checkpoints of wet runs"
-expect_err "wet runs do not write checkpoints yet" "says why"
 grep -v 'box: {min' "$SCENE" > nobox.yaml
 run "$BIN/simulate" nobox.yaml -o runs/bad.h5
 expect_rc 1 "a scene needs its fluid box"

@@ -67,6 +67,28 @@ for r in M01_dry M20_dry; do
     && pass "$r from the hostfile run identical to serial" || fail "$r from the hostfile run differs"
 done
 
+# A sweep stopped in the middle of a run: the next one continues that run from its checkpoint
+# (sweep.checkpoint_interval) and ends where an uninterrupted simulate does, bit for bit.
+LONG=0.15
+run "$BIN/simulate" -q --threads 1 assemblies/M01.h5 --set simulate.end_time=$LONG -o whole_M01.h5
+"$BIN/sweep" --threads 1 --assemblies assemblies --morphologies '[1]' --conditions '[dry]' --end-time $LONG \
+  --set sweep.checkpoint_interval=0.002 --set analyze.paraview=false -o stopped >out.txt 2>err.txt &
+job=$!
+for i in $(seq 1 400); do [ -f stopped/runs/M01_dry.checkpoint.h5 ] && break; sleep 0.05; done
+sleep 0.5
+kill -INT $job 2>/dev/null; wait $job
+if [ -f stopped/runs/M01_dry.checkpoint.h5 ] && [ ! -f stopped/runs/M01_dry.h5 ]; then
+  pass "the sweep stopped after a checkpoint of its run"
+  run "$BIN/sweep" --threads 1 --assemblies assemblies --morphologies '[1]' --conditions '[dry]' --end-time $LONG \
+    --set sweep.checkpoint_interval=0.002 --set analyze.paraview=false -o stopped
+  expect_rc 0 "the sweep run again"
+  expect_err "M01 dry: continuing from stopped/runs/M01_dry.checkpoint.h5" "it continues the run from its checkpoint"
+  h5diff -q whole_M01.h5 stopped/runs/M01_dry.h5 /particles >/dev/null 2>&1 \
+    && pass "the continued run identical to an uninterrupted one" || fail "the continued run differs"
+else
+  fail "no checkpoint before the interrupt, or the run finished first"
+fi
+
 # Refusals: wet runs without their configuration, a missing assembly, a bad condition.
 run "$BIN/sweep" --assemblies assemblies --morphologies '[1]' --conditions '[wet]' --end-time $END -o nowet
 expect_rc 1 "wet runs without --wet-config"

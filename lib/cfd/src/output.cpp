@@ -67,6 +67,23 @@ class FluidRunWriter::Series {
   }
 
   const h5::Group& group() const { return group_; }
+  const std::vector<hsize_t>& frame_shape() const { return frame_shape_; }
+  hsize_t frame_size() const { return frame_size_; }
+  long frames() const { return frames_; }
+
+  // Frame f back from the file (for a checkpoint).
+  void read_frame(long f, double* value) const {
+    std::vector<hsize_t> start{static_cast<hsize_t>(f)}, count{1};
+    for (auto d : frame_shape_) {
+      start.push_back(0);
+      count.push_back(d);
+    }
+    h5::Id fspace(H5Dget_space(value_.get()), H5Sclose);
+    H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    h5::Id mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
+    if (H5Dread(value_.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, value) < 0)
+      throw IoError(cat("cannot read frame ", f, " back from ", group_.where()));
+  }
 
   void append(long step, double time, const double* value) {
     const std::int64_t s = step;
@@ -192,6 +209,59 @@ void FluidRunWriter::write_frame(const FluidSolver& solver, const std::vector<do
   max_velocity_->append(step, time, &umax);
   steps_.push_back(step);
   times_.push_back(time);
+}
+
+void FluidRunWriter::save_frames(const h5::Group& g) const {
+  g.write("step", std::vector<std::int64_t>(steps_.begin(), steps_.end()));
+  g.write("time", times_);
+  std::vector<double> frame;
+  const std::pair<const char*, const Series*> fields[] = {
+      {"velocity", velocity_.get()}, {"pressure", pressure_.get()}, {"void_fraction", void_fraction_.get()}};
+  for (const auto& [name, series] : fields) {
+    h5::Group sg = g.require_group(name);
+    std::vector<hsize_t> shape = series->frame_shape();
+    frame.resize(series->frame_size());
+    for (long f = 0; f < series->frames(); ++f) {
+      series->read_frame(f, frame.data());
+      h5::DatasetOptions packed;
+      packed.compression = 1;
+      sg.write(cat(f), frame.data(), shape, packed);
+    }
+  }
+  const std::pair<const char*, const Series*> scalars[] = {{"kinetic_energy", kinetic_energy_.get()},
+                                                           {"max_divergence", max_divergence_.get()},
+                                                           {"max_velocity", max_velocity_.get()}};
+  for (const auto& [name, series] : scalars) {
+    std::vector<double> v(series->frames());
+    for (long f = 0; f < series->frames(); ++f) series->read_frame(f, &v[f]);
+    g.write(name, v);
+  }
+}
+
+void FluidRunWriter::restore_frames(const h5::Group& g) {
+  if (!times_.empty()) throw std::logic_error("FluidRunWriter::restore_frames: frames were written already");
+  const std::vector<std::int64_t> steps = g.read<std::int64_t>("step");
+  const std::vector<double> times = g.read<double>("time");
+  const std::vector<double> ke = g.read<double>("kinetic_energy"), div = g.read<double>("max_divergence"),
+                            umax = g.read<double>("max_velocity");
+  if (times.size() != steps.size() || ke.size() != steps.size() || div.size() != steps.size() ||
+      umax.size() != steps.size())
+    throw SchemaError(cat(g.where(), ": fluid frames of inconsistent counts"));
+  const std::pair<const char*, Series*> fields[] = {
+      {"velocity", velocity_.get()}, {"pressure", pressure_.get()}, {"void_fraction", void_fraction_.get()}};
+  for (std::size_t f = 0; f < steps.size(); ++f) {
+    for (const auto& [name, series] : fields) {
+      const std::vector<double> v = g.group(name).read<double>(cat(f));
+      if (v.size() != series->frame_size())
+        throw SchemaError(cat(g.where(name), "/", f, ": ", v.size(), " values for a frame of ", series->frame_size()));
+      series->append(static_cast<long>(steps[f]), times[f], v.data());
+    }
+    kinetic_energy_->append(static_cast<long>(steps[f]), times[f], &ke[f]);
+    max_divergence_->append(static_cast<long>(steps[f]), times[f], &div[f]);
+    max_velocity_->append(static_cast<long>(steps[f]), times[f], &umax[f]);
+    steps_.push_back(static_cast<long>(steps[f]));
+    times_.push_back(times[f]);
+  }
 }
 
 void FluidRunWriter::commit() {

@@ -9,6 +9,7 @@
 
 #include "idem/core/error.hpp"
 #include "idem/core/strings.hpp"
+#include "idem/io/h5.hpp"
 
 namespace idem::cfd {
 
@@ -915,6 +916,32 @@ std::array<double, 3> FluidSolver::force_density(int i, int j, int k) const {
   const auto g = pressure_gradient(i, j, k);
   const auto v = viscous_force_density(i, j, k);
   return {-g[0] + v[0], -g[1] + v[1], -g[2] + v[2]};
+}
+
+void FluidSolver::save_state(const h5::Group& g) const {
+  static const char* names[] = {"u", "v", "w"};
+  for (int c = 0; c < 3; ++c) g.write(names[c], u_[c].data(), {u_[c].size()});
+  g.write("p", p_.data(), {p_.size()});
+  g.set_attr("time", time_);
+  g.set_attr("steps", steps_);
+  g.set_attr("cells", std::vector<double>{double(n_[0]), double(n_[1]), double(n_[2])});
+}
+
+void FluidSolver::restore_state(const h5::Group& g) {
+  const std::vector<double> cells{double(n_[0]), double(n_[1]), double(n_[2])};
+  if (g.attr_doubles("cells") != cells)
+    throw SchemaError(cat(g.where(), ": a fluid of other cells than this run's"));
+  static const char* names[] = {"u", "v", "w"};
+  auto load = [&](const char* name, Field& f) {
+    const std::vector<double> v = g.read<double>(name);
+    if (v.size() != f.size()) throw SchemaError(cat(g.where(name), ": ", v.size(), " values, the field has ", f.size()));
+    std::copy(v.begin(), v.end(), f.data());
+  };
+  for (int c = 0; c < 3; ++c) load(names[c], u_[c]);
+  load("p", p_);
+  time_ = g.attr_double("time");
+  steps_ = static_cast<long>(g.attr_double("steps"));
+  umax_valid_ = false;
 }
 
 }  // namespace idem::cfd

@@ -498,4 +498,51 @@ CoupledStepInfo CoupledStep::step(double dt) {
   return info;
 }
 
+namespace {
+std::vector<std::array<double, 3>> rows_of(const std::vector<Eigen::Vector3d>& v) {
+  std::vector<std::array<double, 3>> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = {v[i].x(), v[i].y(), v[i].z()};
+  return out;
+}
+std::vector<Eigen::Vector3d> vectors_of(const std::vector<std::array<double, 3>>& rows) {
+  std::vector<Eigen::Vector3d> out(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) out[i] = {rows[i][0], rows[i][1], rows[i][2]};
+  return out;
+}
+}  // namespace
+
+void CoupledStep::save_state(const h5::Group& g) const {
+  solver_->save_state(g.require_group("fluid"));
+  g.write("last_velocity", rows_of(last_velocity_));
+  g.write("last_angular_velocity", rows_of(last_angular_velocity_));
+  std::vector<Eigen::Vector3d> f, t;
+  for (const auto& grain : system_.grains) {
+    f.push_back(grain.external_force);
+    t.push_back(grain.external_torque);
+  }
+  g.write("external_force", rows_of(f));
+  g.write("external_torque", rows_of(t));
+  g.set_attr("last_dt", last_dt_);
+  g.set_attr("time", time_);
+  g.set_attr("steps", static_cast<long>(steps_));
+}
+
+void CoupledStep::restore_state(const h5::Group& g) {
+  const std::size_t n = system_.grains.size();
+  const auto f = vectors_of(g.read_rows<double, 3>("external_force"));
+  const auto t = vectors_of(g.read_rows<double, 3>("external_torque"));
+  if (f.size() != n || t.size() != n)
+    throw SchemaError(cat(g.where(), ": loads of ", f.size(), " grains, the run has ", n));
+  solver_->restore_state(g.group("fluid"));
+  last_velocity_ = vectors_of(g.read_rows<double, 3>("last_velocity"));
+  last_angular_velocity_ = vectors_of(g.read_rows<double, 3>("last_angular_velocity"));
+  for (std::size_t i = 0; i < n; ++i) {
+    system_.grains[i].external_force = f[i];
+    system_.grains[i].external_torque = t[i];
+  }
+  last_dt_ = g.attr_double("last_dt");
+  time_ = g.attr_double("time");
+  steps_ = static_cast<std::int64_t>(g.attr_double("steps"));
+}
+
 }  // namespace idem::coupling

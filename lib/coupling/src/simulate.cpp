@@ -52,15 +52,18 @@ void complete_grid(cfd::FluidOptions& fluid, dem::System& system, const Coupling
 
 void run_wet_tool(dem::System& system, const SimulateOptions& o, io::Context& ctx, const dem::RunMetadata& meta,
                   bool assembly) {
-  if (!ctx.args().get("restart").empty())
-    throw ConfigError("--restart: wet runs do not write checkpoints yet (the fluid's state is not saved)");
   WetRunSettings s;
   s.time = time_settings(o.time);
   s.dem = o.dem;
   s.fluid = o.fluid;
   s.coupling = o.coupling;
   complete_grid(s.fluid, system, s.coupling, assembly);
-  const WetRunSummary sum = run_wet(system, s, ctx.output(), ctx.file_info(cfd::kRunSchema, cfd::kRunSchemaVersion), meta);
+  WetCheckpoints checkpoints;
+  checkpoints.path = fs::path(ctx.output()).replace_extension(".checkpoint.h5").string();
+  checkpoints.config_text = ctx.config().resolved_yaml(false);
+  checkpoints.restart = ctx.args().get("restart");
+  const WetRunSummary sum = run_wet(system, s, ctx.output(), ctx.file_info(cfd::kRunSchema, cfd::kRunSchemaVersion), meta,
+                                    checkpoints);
   log::info("wrote ", ctx.output(), " (+ .xdmf): ", sum.dem.frames, " grain frames, ", sum.fluid_frames, " fluid frames; ",
             sum.fluid_steps, " fluid steps (", sum.mean_substeps, " DEM steps each) in ", format_duration(sum.dem.wall_seconds),
             " (coverage ", format_duration(sum.seconds_coverage), ", fluid ", format_duration(sum.seconds_fluid),

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "idem/cfd/output.hpp"
@@ -60,10 +61,9 @@ void tank_box(cfd::FluidOptions& fluid, dem::System& system, const CouplingOptio
 }
 
 WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::string& output, const h5::FileInfo& info,
-                      dem::RunMetadata meta) {
-  if (s.dem.checkpoint_interval > 0)
-    throw ConfigError("simulate.checkpoint_interval: wet runs do not write checkpoints yet (the fluid's state is not "
-                      "saved); set it to 0");
+                      dem::RunMetadata meta, const WetCheckpoints& checkpoints) {
+  if (s.dem.checkpoint_interval > 0 && checkpoints.path.empty())
+    throw std::logic_error("coupling::run_wet: checkpoint_interval without a checkpoint path");
   meta.condition = "wet";
   dem::Runner runner(system, s.time, s.dem);
   CoupledStep coupled(system, runner.engine(), s.fluid, s.coupling, s.dem);
@@ -116,7 +116,29 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
     // step, the grains where they are at its start: they lag it by at most one fluid step).
     if (coupled.time() >= next_field - 1e-12 * field_interval) field_frame();
   };
-  sum.dem = runner.run("", "", before_step);
+  // Checkpoints: the loop's state beside the coupled step's and the frames so far.
+  runner.save_extra = [&](const h5::Group& g) {
+    coupled.save_state(g.require_group("step"));
+    fields.save_frames(g.require_group("fluid_frames"));
+    g.set_attr("next_fluid", static_cast<long>(next_fluid));
+    g.set_attr("substeps_total", static_cast<long>(substeps_total));
+    g.set_attr("fluid_steps", sum.fluid_steps);
+    g.set_attr("next_field", next_field);
+    g.set_attr("seconds_coverage", sum.seconds_coverage);
+    g.set_attr("seconds_fluid", sum.seconds_fluid);
+  };
+  runner.restore_extra = [&](const h5::Group& g) {
+    coupled.restore_state(g.group("step"));
+    fields.restore_frames(g.group("fluid_frames"));
+    next_fluid = static_cast<std::int64_t>(g.attr_double("next_fluid"));
+    substeps_total = static_cast<std::int64_t>(g.attr_double("substeps_total"));
+    sum.fluid_steps = static_cast<long>(g.attr_double("fluid_steps"));
+    next_field = g.attr_double("next_field");
+    sum.seconds_coverage = g.attr_double("seconds_coverage");
+    sum.seconds_fluid = g.attr_double("seconds_fluid");
+  };
+  if (!checkpoints.restart.empty()) runner.restore(checkpoints.restart, checkpoints.config_text);
+  sum.dem = runner.run(checkpoints.path, checkpoints.config_text, before_step);
   if (fields.last_time() < coupled.time() - 1e-12) field_frame();
   sum.fluid_frames = fields.frames();
   sum.mean_substeps = sum.fluid_steps > 0 ? static_cast<double>(substeps_total) / sum.fluid_steps : 0.0;
@@ -141,6 +163,8 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
   fields.finish();
   writer.commit();
   fields.write_xdmf();
+  std::error_code ec;
+  if (s.dem.checkpoint_interval > 0) std::filesystem::remove(checkpoints.path, ec);
   return sum;
 }
 

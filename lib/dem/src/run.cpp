@@ -471,6 +471,7 @@ void Runner::save_checkpoint(const std::string& path, const std::string& config_
   r.write("recording/observable_time", rec_.observable_time);
   for (size_t k = 0; k < rec_.observable_names.size(); ++k)
     r.write("recording/observable_" + rec_.observable_names[k], rec_.observable_values[k]);
+  if (save_extra) save_extra(r.require_group("coupled"));
   f.commit();
   log::info("checkpoint at step ", engine_.step_count, " (t = ", engine_.time, " s): ", path);
 }
@@ -541,6 +542,12 @@ void Runner::restore(const std::string& path, const std::string& config_text) {
   rec_.observable_time = r.read<double>("recording/observable_time");
   for (size_t k = 0; k < rec_.observable_names.size(); ++k)
     rec_.observable_values[k] = r.read<double>("recording/observable_" + rec_.observable_names[k]);
+  if (restore_extra) {
+    if (!r.has("coupled")) throw SchemaError(cat(path, ": a checkpoint of a dry run, not of this coupled one"));
+    restore_extra(r.group("coupled"));
+  } else if (r.has("coupled")) {
+    throw SchemaError(cat(path, ": a checkpoint of a coupled (wet) run, not of this dry one"));
+  }
   // The engine's forces, stats and derived state are recomputed in the next step; decomposed,
   // every rank read the whole state, and the slabs are cut afresh from it.
   if (domain_) set_domain(domain_);

@@ -42,6 +42,10 @@ void SweepOptions::read(config::Section& root) {
   s.read("analyze", analyze, {"", {}, "run analyze over all the runs on rank 0 at the end"});
   s.read("force", force, {"", {}, "rerun runs whose output exists (otherwise they are kept)"});
   s.read("wet_cost", wet_cost, {"", Range::positive(), "a wet run's cost in dry runs, for the assignment to ranks"});
+  s.read("checkpoint_interval", checkpoint_interval,
+         {"min", Range::non_negative(),
+          "wall-clock minutes between each run's checkpoints; a stopped sweep restarts its unfinished runs from them; "
+          "0: none"});
   for (std::size_t i = 0; i < morphologies.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (morphologies[i] == morphologies[j]) s.fail("morphologies", cat("member ", morphologies[i], " is given twice"));
@@ -103,7 +107,8 @@ io::ToolSpec spec_named(const std::string& name, std::vector<std::string> sectio
 // unused keys as run_tool does (io/tool.hpp), then `work`.
 template <class Options, class Work>
 void run_in_process(const io::ToolSpec& spec, const std::vector<std::string>& files, const std::vector<std::string>& sets,
-                    const std::vector<std::string>& inputs, const std::string& output, Work work) {
+                    const std::vector<std::string>& inputs, const std::string& output, Work work,
+                    const std::vector<std::string>& extra_args = {}) {
   config::Document doc;
   for (const std::string& f : files) doc.merge_file(f);
   for (const std::string& s : sets) doc.apply_set(s);
@@ -118,8 +123,11 @@ void run_in_process(const io::ToolSpec& spec, const std::vector<std::string>& fi
   std::vector<std::string> args = inputs;
   args.push_back("--output");
   args.push_back(output);
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  std::vector<cli::Flag> flags = io::common_flags();
+  flags.insert(flags.end(), spec.flags.begin(), spec.flags.end());
   mpi::Environment alone(mpi::Environment::Solo{});
-  io::Context ctx(spec, doc, cli::parse(io::common_flags(), args), alone);
+  io::Context ctx(spec, doc, cli::parse(flags, args), alone);
   work(options, ctx);
 }
 
@@ -140,8 +148,23 @@ int run_task(const Task& task, const SweepOptions& options, const std::vector<st
     }
     std::vector<std::string> run_sets = sets;
     run_sets.push_back("simulate.end_time=" + config::format_number(options.end_time));
-    run_in_process<coupling::SimulateOptions>(spec_named("simulate", {"scene", "simulate"}), run_files, run_sets,
-                                              {task.input}, task.output, coupling::run_simulate);
+    // Checkpoints: an unfinished run of an earlier sweep continues from its own (simulate's
+    // --restart, which refuses one written with other settings); --force starts afresh.
+    std::vector<std::string> extra;
+    const std::string checkpoint = fs::path(task.output).replace_extension(".checkpoint.h5").string();
+    if (options.checkpoint_interval > 0) {
+      run_sets.push_back("simulate.checkpoint_interval=" + config::format_number(options.checkpoint_interval));
+      std::error_code ec;
+      if (options.force) fs::remove(checkpoint, ec);
+      if (fs::exists(checkpoint)) {
+        extra = {"--restart", checkpoint};
+        std::fprintf(stderr, "sweep[%d]: %s: continuing from %s\n", rank, label.c_str(), checkpoint.c_str());
+      }
+    }
+    io::ToolSpec simulate = spec_named("simulate", {"scene", "simulate"});
+    simulate.flags = {{"restart", 0, "CHECKPOINT", "continue from a checkpoint"}};
+    run_in_process<coupling::SimulateOptions>(simulate, run_files, run_sets, {task.input}, task.output,
+                                              coupling::run_simulate, extra);
     std::fprintf(stderr, "sweep[%d]: %s: done in %s -> %s\n", rank, label.c_str(), format_duration(timer.seconds()).c_str(),
                  task.output.c_str());
     return 0;

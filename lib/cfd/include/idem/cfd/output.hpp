@@ -53,6 +53,10 @@ class FluidRunWriter {
   // is fluid.
   void write_frame(const FluidSolver& solver, const std::vector<double>* solid_fraction = nullptr);
   double last_time() const { return times_.empty() ? -1.0 : times_.back(); }
+  // A checkpoint's copy of the frames written so far (into group `g`, one dataset per frame and
+  // field), and their re-writing into a fresh writer when the run restarts (the same values).
+  void save_frames(const h5::Group& g) const;
+  void restore_frames(const h5::Group& g);
   int frames() const { return static_cast<int>(times_.size()); }
   // Completes the file, renames it to its final name and writes the .xdmf beside it.
   void commit();

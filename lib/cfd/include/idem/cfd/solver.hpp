@@ -54,6 +54,7 @@
 #include "idem/cfd/grid.hpp"
 #include "idem/cfd/options.hpp"
 #include "idem/cfd/poisson.hpp"
+#include "idem/io/h5.hpp"
 
 namespace idem::cfd {
 
@@ -81,6 +82,12 @@ class FluidSolver {
   const Grid& grid() const { return grid_; }
   double time() const { return time_; }          // s
   long step_count() const { return steps_; }
+
+  // A checkpoint's share of the solver: the velocity components and the pressure with their
+  // ghost layers, the time and the step count, into / from group `g` (a restored solver continues
+  // to the same bits; the grid and options must be the ones it was saved with: SchemaError).
+  void save_state(const h5::Group& g) const;
+  void restore_state(const h5::Group& g);
 
   // The largest time step (s) the options' cfl and diffusion_number allow now.
   double stable_time_step() const;

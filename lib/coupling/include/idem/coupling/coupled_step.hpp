@@ -273,6 +273,13 @@ class CoupledStep {
   // The load of the last fluid step, per grain (empty before the first).
   const std::vector<GrainLoad>& loads() const { return loads_; }
   double time() const { return time_; }  // s
+
+  // A checkpoint's share of the coupling: the fluid's state, the grains' velocities at the last
+  // fluid step (the rigid internal-inertia term's memory), its length, the time and step count,
+  // and each grain's held fluid load (external force and torque). restore_state continues to the
+  // same bits (SchemaError for a checkpoint of another grain count).
+  void save_state(const h5::Group& g) const;
+  void restore_state(const h5::Group& g);
   std::int64_t step_count() const { return steps_; }
   // The largest DEM step (s) the automatic rule allows, and the critical one.
   double dem_time_step() const { return dem_dt_max_; }

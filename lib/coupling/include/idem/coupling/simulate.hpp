@@ -11,7 +11,7 @@
 // beside it (RUN.checkpoint.h5) every so many minutes, and `--restart CHECKPOINT` continues a run
 // from one to the same bits (with the same input and configuration: the checkpoint records the
 // resolved configuration and a restart with other settings is refused). The checkpoint is
-// removed when the run completes (dry runs only, for now).
+// removed when the run completes. Dry and wet runs alike (wet_run.hpp: the fluid's share).
 #pragma once
 
 #include <string>

@@ -18,8 +18,11 @@
 // The tank. An assembly's scene.fluid may leave out box (and cells, given
 // coupling.cells_per_diameter): the box is then the tank the column's walls make (tank_box).
 //
-// Not yet: checkpoints of wet runs (the fluid's state is not saved): simulate.checkpoint_interval
-// and --restart are refused with a ConfigError.
+// Checkpoints (simulate.checkpoint_interval > 0, WetCheckpoints): the dry run's checkpoint plus,
+// in its group /coupled, the fluid's state, the coupling's memory, the held loads, the fluid
+// frames written so far and the loop's counters; a restart from one continues to the same bits
+// as a run never stopped (cli.simulate_wet checks it). The checkpoint is removed when the run
+// completes.
 #pragma once
 
 #include <string>
@@ -59,10 +62,17 @@ struct WetRunSummary {
 // no upper wall (then scene.fluid.box must be given).
 void tank_box(cfd::FluidOptions& fluid, dem::System& system, const CouplingOptions& options);
 
+// Where a wet run writes its checkpoints, the resolved configuration they record (a restart with
+// other settings is refused), and the checkpoint to restart from (empty: from t = 0).
+struct WetCheckpoints {
+  std::string path;
+  std::string config_text;
+  std::string restart;
+};
+
 // Runs `system` in the fluid and writes `output` (+ .xdmf) with the root attributes `info` and
-// /parameters from `meta` (its condition is set to "wet"). ConfigError for
-// simulate.checkpoint_interval > 0 (see above).
+// /parameters from `meta` (its condition is set to "wet").
 WetRunSummary run_wet(dem::System& system, const WetRunSettings& settings, const std::string& output,
-                      const h5::FileInfo& info, dem::RunMetadata meta);
+                      const h5::FileInfo& info, dem::RunMetadata meta, const WetCheckpoints& checkpoints = {});
 
 }  // namespace idem::coupling

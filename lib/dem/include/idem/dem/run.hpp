@@ -111,6 +111,10 @@ class Runner {
   // Writes a checkpoint of the current state (atomically) with `config_text` to check a restart.
   void save_checkpoint(const std::string& path, const std::string& config_text) const;
 
+  // What a coupled run adds to each checkpoint (group /coupled) and reads back in restore().
+  std::function<void(const h5::Group&)> save_extra;
+  std::function<void(const h5::Group&)> restore_extra;
+
   // Writes the run (H5MD) with root attributes `info`; /parameters holds `meta`, the material,
   // the time step, and per grain its shape, mass (kg) and equivalent diameter (m).
   void write(const std::string& path, const h5::FileInfo& info, const RunMetadata& meta = {}) const;

@@ -41,6 +41,7 @@ struct SweepOptions {
   bool analyze = true;                          // analyze on rank 0 at the end
   bool force = false;                           // rerun runs whose output exists
   double wet_cost = 6;                          // a wet run's cost in dry runs (the assignment)
+  double checkpoint_interval = 10;              // min between each run's checkpoints; 0: none
 
   // Reads root.sweep; ConfigError naming the key.
   void read(config::Section& root);
