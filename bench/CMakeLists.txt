@@ -32,6 +32,6 @@ set_target_properties(bench_coupling PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 # The decomposed DEM over MPI ranks: strong and weak scaling and the cost model (bench/mpi_scaling.sh;
 # issue 8).
 add_executable(bench_mpi bench_mpi.cpp)
-target_link_libraries(bench_mpi PRIVATE idem::dem MPI::MPI_C)
+target_link_libraries(bench_mpi PRIVATE idem::dem idem::cfd MPI::MPI_C)
 target_compile_definitions(bench_mpi PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 set_target_properties(bench_mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

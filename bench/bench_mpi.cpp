@@ -12,6 +12,14 @@
 //       each rank, mean over ranks. --state-out writes the final positions (raw doubles), --reference
 //       compares with such a file: max_position_error_m (0 when the trajectories agree bit for bit).
 //
+//   mpirun -n P bench_mpi poisson [--cells 480,12,515] [--repeat 5] [--threads T] [--header]
+//       The pressure solve of the wet tank (the collapse's 480 x 12 x 515 cells, walls all round:
+//       the singular case) by the serial "fft" solver (P = 1) or the z-slab MpiFftPoisson (P > 1),
+//       the median of --repeat solves; one CSV row:
+//         solver,cells,ranks,threads,seconds_per_solve,max_relative_difference
+//       the difference against the serial solve of the same right-hand side on every rank (0: bit
+//       for bit).
+//
 //   bench_mpi model MEASURED.csv [--ranks 64,512] [--grains-per-rank G]
 //       The cost model from the rows of `run` (1 and 2 ranks of one case): per step
 //         T(P) = c_g · N/P · λ + h(P) + r · log2(P) + x / k,
@@ -37,6 +45,9 @@
 #include "idem/core/log.hpp"
 #include "idem/core/mpi_env.hpp"
 #include "idem/core/parallel.hpp"
+#include "idem/cfd/poisson.hpp"
+#include "idem/cfd/poisson_mpi.hpp"
+#include "idem/core/random.hpp"
 #include "idem/dem/domain.hpp"
 #include "idem/dem/run.hpp"
 
@@ -135,6 +146,56 @@ int cmd_run(const Args& a, const mpi::Environment& env) {
   return 0;
 }
 
+// ---------------------------------------------------------------------------- the Poisson solve
+
+int cmd_poisson(const Args& a, const mpi::Environment& env) {
+  const std::vector<double> c = a.list("cells", "480,12,515");
+  if (c.size() != 3) throw ConfigError("--cells: three counts");
+  set_thread_count(static_cast<int>(a.integer("threads", 1)));
+  cfd::Grid grid;
+  grid.cells = {int(c[0]), int(c[1]), int(c[2])};
+  grid.lo = {0, 0, 0};
+  grid.hi = {0.051, 0.00128, 0.0547};  // the tank's extent (m)
+  const std::array<cfd::PoissonAxis, 3> axes{cfd::PoissonAxis::kNeumannNeumann, cfd::PoissonAxis::kNeumannNeumann,
+                                             cfd::PoissonAxis::kNeumannNeumann};
+  const std::size_t n = grid.cell_count(), plane = std::size_t(grid.cells[0]) * grid.cells[1];
+  Rng rng(5);
+  std::vector<double> b(n);
+  double mean = 0;
+  for (auto& x : b) mean += (x = rng.uniform(-1, 1));
+  for (auto& x : b) x -= mean / n;
+  auto serial = cfd::PoissonSolver::create("fft", grid, axes);
+  std::copy(b.begin(), b.end(), serial->rhs());
+  serial->solve();
+  const std::vector<double> phi(serial->rhs(), serial->rhs() + n);
+  const int repeat = static_cast<int>(a.integer("repeat", 5));
+  std::vector<double> times;
+  double diff = 0, scale = 0;
+  for (double x : phi) scale = std::max(scale, std::fabs(x));
+  std::optional<cfd::MpiFftPoisson> dist;
+  if (env.size() > 1) dist.emplace(grid, axes);
+  for (int r = 0; r < repeat; ++r) {
+    double* rhs = dist ? dist->rhs() : serial->rhs();
+    const std::size_t first = dist ? std::size_t(dist->z0()) * plane : 0;
+    const std::size_t count = dist ? std::size_t(dist->nz_local()) * plane : n;
+    std::copy(b.begin() + first, b.begin() + first + count, rhs);
+    MPI_Barrier(MPI_COMM_WORLD);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (dist) dist->solve();
+    else serial->solve();
+    MPI_Barrier(MPI_COMM_WORLD);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    for (std::size_t m = 0; m < count; ++m) diff = std::max(diff, std::fabs(rhs[m] - phi[first + m]));
+  }
+  double all = 0;
+  MPI_Allreduce(&diff, &all, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  if (env.rank() != 0) return 0;
+  if (a.has("header")) std::printf("solver,cells,ranks,threads,seconds_per_solve,max_relative_difference\n");
+  std::printf("%s,%dx%dx%d,%d,%ld,%s,%s\n", dist ? "MpiFftPoisson" : "fft", grid.cells[0], grid.cells[1], grid.cells[2],
+              env.size(), a.integer("threads", 1), num(median(times)).c_str(), num(all / scale, 3).c_str());
+  return 0;
+}
+
 // ---------------------------------------------------------------------------- the cost model
 
 std::vector<std::string> split(const std::string& line) {
@@ -202,7 +263,7 @@ int cmd_model(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) usage();
+  if (argc < 2) usage();
   log::set_tool_name("bench_mpi");
   log::set_level(log::Level::kQuiet);
   const std::string cmd = argv[1];
@@ -212,6 +273,10 @@ int main(int argc, char** argv) {
     if (cmd == "run") {
       mpi::Environment env(true);
       return cmd_run(a, env);
+    }
+    if (cmd == "poisson") {
+      mpi::Environment env(true);
+      return cmd_poisson(a, env);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "bench_mpi: %s\n", e.what());

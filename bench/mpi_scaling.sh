@@ -8,6 +8,9 @@
 #                       max_position_error_m against the 1-rank run of its column (0: bit for bit)
 #   mpi_cost_model.csv  the model fitted to the strong-scaling rows, projected to 64 and 512 ranks
 #                       (strong: the same column; weak: the 1-rank column's grains per rank)
+#   mpi_poisson.csv     the wet tank's pressure solve (480 x 12 x 515 cells): serial on 1 and 2
+#                       threads, distributed (cfd/poisson_mpi.hpp) on 2 ranks, with its difference
+#                       from the serial solve
 #
 # The columns start from a mid-collapse state (bench_dem prepare to PREP_TIME, default 0.1 s: grains
 # falling, sliding and crossing slab boundaries). Variables: BIN, MPIRUN (mpirun), STEPS (2000),
@@ -73,5 +76,12 @@ M="$OUT/.mpi_cost_model.csv.part"
 grep -v '^weak,' "$OUT/mpi_scaling.csv" | cut -d, -f2- > "$WORK/strong.csv"
 "$BIN/bench_mpi" model "$WORK/strong.csv" --ranks 1,2,64,512 --grains-per-rank $((HALF * LAYERS)) > "$M"
 mv "$M" "$OUT/mpi_cost_model.csv"
-log "wrote $OUT/mpi_scaling.csv and $OUT/mpi_cost_model.csv"
+# The wet box's pressure solve (the part of the fluid decomposed so far): the tank's 480 x 12 x 515
+# cells by the serial solver on 1 and 2 threads and by the z-slab solver on 2 ranks.
+P="$OUT/.mpi_poisson.csv.part"
+"$MPIRUN" -n 1 "$BIN/bench_mpi" poisson --threads 1 --header > "$P"
+"$MPIRUN" -n 1 "$BIN/bench_mpi" poisson --threads 2 >> "$P"
+"$MPIRUN" -n 2 "$BIN/bench_mpi" poisson --threads 1 >> "$P"
+mv "$P" "$OUT/mpi_poisson.csv"
+log "wrote $OUT/mpi_scaling.csv, $OUT/mpi_cost_model.csv and $OUT/mpi_poisson.csv"
 column -s, -t < "$OUT/mpi_scaling.csv" | cut -c1-220 >&2
