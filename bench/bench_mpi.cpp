@@ -24,7 +24,7 @@
 //       The cost model from the rows of `run` (1 and 2 ranks of one case): per step
 //         T(P) = c_g · N/P · λ + h(P) + r · log2(P) + x / k,
 //       c_g the compute per grain-step (1 rank), λ the imbalance max/mean owned, h the halo per step
-//       (a slab has two faces: the 2-rank figure per face, doubled), r the cost of one reduction
+//       (an inner block of a column has two faces: the 2-rank figure per face, doubled), r the cost of one reduction
 //       round (the 2-rank reductions are one round), x the cost of one exchange and k the steps
 //       between exchanges; rows for strong scaling (the measured N) and weak scaling (G grains per rank).
 #include <mpi.h>
@@ -247,7 +247,7 @@ int cmd_model(const Args& a) {
     const double ideal = cg * grains / P;
     std::printf("%s,%g,%g,%g,%s,%s,%s,%s,%s,%s,%s\n", kind, P, grains, grains / P, num(compute).c_str(), num(halo).c_str(),
                 num(reduce).c_str(), num(exch).c_str(), num(total).c_str(), num(ideal / total, 3).c_str(),
-                grains / P < 2 * cutoff_note ? "slabs thinner than the ghost layers: needs pencils or blocks" : "");
+                grains / P < 2 * cutoff_note ? "blocks thinner than their ghost layers" : "");
   };
   const std::vector<double> ranks = a.list("ranks", "1,2,64,512");
   const double G = a.num("grains-per-rank", N / 2);

@@ -13,7 +13,7 @@
 #                       from the serial solve
 #
 # The columns start from a mid-collapse state (bench_dem prepare to PREP_TIME, default 0.1 s: grains
-# falling, sliding and crossing slab boundaries). Variables: BIN, MPIRUN (mpirun), STEPS (2000),
+# falling, sliding and crossing block boundaries). Variables: BIN, MPIRUN (mpirun), STEPS (2000),
 # THREADS (1: threads per rank; 1 rank x 1 thread against 2 ranks x 1 thread), COLUMNS (40),
 # LAYERS (125), PREP_TIME, REPEAT (3: each row the median run of REPEAT), WORK (OUT_DIR/mpi_work,
 # kept; FRESH=1 remakes it). The 2-rank rows are only meaningful with two cores free.

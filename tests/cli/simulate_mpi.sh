@@ -1,12 +1,12 @@
 # A dry simulate decomposed over MPI ranks (issue 8, dem/domain.hpp): `mpirun -n 2 simulate` on
 # the collapse column gives the serial trajectories bit for bit, grains migrating between the
-# slabs on the way; its observables (sums over grains, added per rank and then over ranks) agree
+# blocks on the way; its observables (sums over grains, added per rank and then over ranks) agree
 # to 1e-12 relative, far above the 1e-16 of a changed summation order and far below any physics;
 # rank 0 alone writes the run; a run killed after a checkpoint restarts to the same bits on 2 ranks
 # or on 1; more ranks than grains are refused on every rank.
 source "$(dirname "$0")/lib.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-END=0.3   # s: the column has fallen and spread; grains have crossed the slab boundary
+END=0.3   # s: the column has fallen and spread; grains have crossed the block boundary
 run "$BIN/edt-build" -q "$SRC/data_samples/sand_ct/truth.h5" -o grains.h5
 expect_rc 0 "edt-build on the sample's truth labels"
 run "$BIN/assemble-column" -q grains.h5 --set 'assemble.morphologies=[1]' --set assemble.layers=8 -o assemblies
@@ -16,7 +16,7 @@ run "$BIN/simulate" -q --threads 1 assemblies/M01.h5 --set simulate.end_time=$EN
 expect_rc 0 "serial simulate M01 dry"
 run mpirun -n 2 "$BIN/simulate" --threads 1 assemblies/M01.h5 --set simulate.end_time=$END -o mpi.h5
 expect_rc 0 "mpirun -n 2 simulate M01 dry"
-expect_err "decomposed over 2 MPI ranks in x-slabs" "the decomposition is stated"
+expect_err "decomposed over 2 MPI ranks in blocks" "the decomposition is stated"
 # Migration must have happened for the comparison to cover it.
 left=$(sed -n 's/.*exchanges (\([0-9]*\) grains left this rank.*/\1/p' err.txt | head -1)
 [ "${left:-0}" -gt 0 ] && pass "grains migrated off rank 0 ($left)" || fail "no grain migrated: the test covers no migration"
@@ -27,13 +27,13 @@ h5diff -q -p 1e-12 serial.h5 mpi.h5 /observables >/dev/null 2>&1 \
   && pass "/observables within 1e-12 relative" || fail "/observables differ: $(h5diff -p 1e-12 serial.h5 mpi.h5 /observables 2>&1 | head -5)"
 ls -a | grep -q '\.part-' && fail "a temporary was left" || pass "no temporary left"
 
-# Slabs re-cut at every list rebuild (rebalance_tolerance 0): grains move between slabs whose
+# Blocks re-cut at every list rebuild (rebalance_tolerance 0): grains move between blocks whose
 # bounds change under them; still the serial trajectories.
 run mpirun -n 2 "$BIN/simulate" --threads 1 assemblies/M01.h5 --set simulate.end_time=0.1 \
   --set simulate.rebalance_tolerance=0 -o recut.h5
-expect_rc 0 "mpirun -n 2 simulate, slabs re-cut at every rebuild"
+expect_rc 0 "mpirun -n 2 simulate, blocks re-cut at every rebuild"
 cuts=$(sed -n 's/.* grains left this rank, \([0-9]*\) re-cuts.*/\1/p' err.txt | head -1)
-[ "${cuts:-0}" -gt 0 ] && pass "the slabs were re-cut ($cuts times)" || fail "no re-cut happened"
+[ "${cuts:-0}" -gt 0 ] && pass "the blocks were re-cut ($cuts times)" || fail "no re-cut happened"
 run "$BIN/simulate" -q --threads 1 assemblies/M01.h5 --set simulate.end_time=0.1 -o serial01.h5
 h5diff -q serial01.h5 recut.h5 /particles >/dev/null 2>&1 \
   && pass "re-cut run: /particles identical to serial" || fail "re-cut run: /particles differ"

@@ -80,16 +80,14 @@ void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx, co
   log::info("dry iDEM: ", system.grains.size(), " grains (", system.shapes.size(), " shapes, ", nodes, " nodes), ",
             system.walls.size(), " walls; time step ", runner.time_step(), " s (critical ", runner.critical_step(),
             " s), ", o.time.end_time, " s simulated");
-  // Under mpirun with several ranks the grains are decomposed into x-slabs (dem/domain.hpp).
+  // Under mpirun with several ranks the grains are decomposed into blocks (dem/domain.hpp).
   std::optional<dem::Domain> domain;
   if (ctx.mpi().size() > 1) {
     domain.emplace(static_cast<int>(system.grains.size()));
     domain->rebalance_tolerance = o.dem.rebalance_tolerance;
     runner.set_domain(&*domain);
-    std::vector<std::string> cuts;
-    for (double x : domain->bounds()) cuts.push_back(cat(x));
-    log::info("decomposed over ", domain->size(), " MPI ranks in x-slabs (first cuts at x = ",
-              join(cuts), " m; re-cut when a rank holds ",
+    log::info("decomposed over ", domain->size(), " MPI ranks in blocks (bisection cuts ", domain->describe_cuts(),
+              "; re-cut when a rank holds ",
               100 * (1 + domain->rebalance_tolerance), " % of the mean)");
   }
   const std::string restart = ctx.args().get("restart");

@@ -1,4 +1,4 @@
-// x-slab decomposition of the DEM (domain.hpp).
+// The DEM decomposed into blocks by recursive bisection (domain.hpp).
 #include "idem/dem/domain.hpp"
 
 #include <mpi.h>
@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "idem/core/error.hpp"
 #include "idem/core/strings.hpp"
@@ -107,18 +108,78 @@ Domain::Domain(int grains) : n_(grains) {
   recv_.assign(size_, {});
 }
 
-int Domain::owner_of(double x) const {
-  return static_cast<int>(std::upper_bound(bounds_.begin(), bounds_.end(), x) - bounds_.begin());
+int Domain::owner_of(const Eigen::Vector3d& x) const {
+  int node = 0;
+  while (tree_[node].axis >= 0) node = x[tree_[node].axis] < tree_[node].at ? tree_[node].low : tree_[node].high;
+  return tree_[node].rank;
 }
 
-void Domain::cut_slabs(std::vector<double> x) {
-  std::sort(x.begin(), x.end());
-  bounds_.assign(size_ - 1, 0.0);
-  const size_t n = x.size();
-  for (int r = 1; r < size_; ++r) {
-    const size_t k = std::clamp<size_t>(static_cast<size_t>(r) * n / size_, 1, n - 1);
-    bounds_[r - 1] = 0.5 * (x[k - 1] + x[k]);
+void Domain::ranks_near(const Eigen::Vector3d& x, double reach, int node, std::vector<int>& out) const {
+  const Node& n = tree_[node];
+  if (n.axis < 0) {
+    out.push_back(n.rank);
+    return;
   }
+  if (x[n.axis] - reach < n.at) ranks_near(x, reach, n.low, out);
+  if (x[n.axis] + reach >= n.at) ranks_near(x, reach, n.high, out);
+}
+
+int Domain::build(std::vector<Eigen::Vector3d>& points, std::size_t begin, std::size_t end, int r0, int r1) {
+  const int self = static_cast<int>(tree_.size());
+  tree_.emplace_back();
+  if (r1 - r0 == 1) {
+    tree_[self].rank = r0;
+    return self;
+  }
+  // Across the longest extent of these centres (the lowest axis on a tie), at the quantile of
+  // the low half's share of the ranks.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i = begin; i < end; ++i) {
+    lo = lo.cwiseMin(points[i]);
+    hi = hi.cwiseMax(points[i]);
+  }
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+  const int ranks = r1 - r0, low_ranks = ranks / 2;
+  const std::size_t n = end - begin;
+  std::sort(points.begin() + begin, points.begin() + end,
+            [axis](const Eigen::Vector3d& p, const Eigen::Vector3d& q) { return p[axis] < q[axis]; });
+  double at;
+  if (n >= 2) {
+    const std::size_t k = std::clamp<std::size_t>(n * low_ranks / ranks, 1, n - 1);
+    at = 0.5 * (points[begin + k - 1][axis] + points[begin + k][axis]);
+  } else {
+    at = n == 1 ? points[begin][axis] : 0.0;
+  }
+  // The points below the cut go low (those equal to it go high, as owner_of sends them).
+  const std::size_t split = static_cast<std::size_t>(
+      std::partition_point(points.begin() + begin, points.begin() + end,
+                           [&](const Eigen::Vector3d& p) { return p[axis] < at; }) -
+      points.begin());
+  tree_[self].axis = axis;
+  tree_[self].at = at;
+  const int low = build(points, begin, split, r0, r0 + low_ranks);
+  const int high = build(points, split, end, r0 + low_ranks, r1);
+  tree_[self].low = low;
+  tree_[self].high = high;
+  return self;
+}
+
+void Domain::build_tree(std::vector<Eigen::Vector3d> points) {
+  // The same order on every rank whatever order the points came in, so the same tree.
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+    return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3);
+  });
+  tree_.clear();
+  build(points, 0, points.size(), 0, size_);
+}
+
+std::string Domain::describe_cuts() const {
+  std::vector<std::string> cuts;
+  for (const Node& n : tree_)
+    if (n.axis >= 0) cuts.push_back(cat("xyz"[n.axis], " = ", n.at, " m"));
+  return cuts.empty() ? std::string("none") : join(cuts);
 }
 
 void Domain::set_roles(const std::vector<int>& owned, const std::vector<int>& ghosts) {
@@ -135,9 +196,9 @@ void Domain::set_roles(const std::vector<int>& owned, const std::vector<int>& gh
 
 void Domain::begin(const System& sys) {
   if (static_cast<int>(sys.grains.size()) != n_) throw std::logic_error("dem::Domain: grain count changed");
-  std::vector<double> x(n_);
-  for (int i = 0; i < n_; ++i) x[i] = sys.grains[i].position.x();
-  cut_slabs(x);
+  std::vector<Eigen::Vector3d> x(n_);
+  for (int i = 0; i < n_; ++i) x[i] = sys.grains[i].position;
+  build_tree(x);
   std::vector<int> owned;
   for (int i = 0; i < n_; ++i)
     if (owner_of(x[i]) == rank_) owned.push_back(i);
@@ -149,30 +210,32 @@ void Domain::begin(const System& sys) {
 void Domain::exchange(System& sys, std::vector<PairHistory>& history, double cutoff) {
   Timer timer;
   ++stats_.exchanges;
-  // Rebalancing: the slabs re-cut at the quantiles of the owned grains' x.
+  // Rebalancing: the blocks re-cut from every grain's centre.
   int mine = static_cast<int>(owned_.size()), most = 0;
   MPI_Allreduce(&mine, &most, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   if (size_ > 1 && most > (1.0 + rebalance_tolerance) * n_ / size_) {
     std::vector<double> x;
-    for (int i : owned_) x.push_back(sys.grains[i].position.x());
+    for (int i : owned_) x.insert(x.end(), sys.grains[i].position.data(), sys.grains[i].position.data() + 3);
+    int values = 3 * mine;
     std::vector<int> counts(size_), displs(size_);
-    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    MPI_Allgather(&values, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
     int total = 0;
     for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
     std::vector<double> all(std::max(total, 1));
-    MPI_Allgatherv(x.data(), mine, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
-    all.resize(total);
-    cut_slabs(all);  // sorted inside: the same bounds on every rank
+    MPI_Allgatherv(x.data(), values, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    std::vector<Eigen::Vector3d> points(total / 3);
+    for (int k = 0; k < total / 3; ++k) points[k] = {all[3 * k], all[3 * k + 1], all[3 * k + 2]};
+    build_tree(std::move(points));  // sorted inside: the same tree on every rank
     ++stats_.rebalances;
   }
 
-  // Migration: grains whose centre is now in another slab, with every shear history they are in.
+  // Migration: grains whose centre is now in another block, with every shear history they are in.
   std::vector<std::vector<char>> out(size_);
   std::vector<int> owned;
   std::vector<std::vector<const PairHistory*>> by_grain;  // histories of each leaving grain
   std::vector<double> s(kState);
   for (int i : owned_) {
-    const int dest = owner_of(sys.grains[i].position.x());
+    const int dest = owner_of(sys.grains[i].position);
     if (dest == rank_) {
       owned.push_back(i);
       continue;
@@ -228,15 +291,16 @@ void Domain::exchange(System& sys, std::vector<PairHistory>& history, double cut
                   history.end());
   }
 
-  // Ghost lists: every owned grain within the cut-off of another slab goes there.
+  // Ghost lists: every owned grain within the cut-off of another block goes there.
   for (auto& v : send_) v.clear();
   for (auto& v : out) v.clear();
   const double reach = cutoff * (1 + 1e-9);
   std::sort(owned.begin(), owned.end());
+  std::vector<int> near;
   for (int i : owned) {
-    const double x = sys.grains[i].position.x();
-    const int lo = owner_of(x - reach), hi = owner_of(x + reach);
-    for (int r = lo; r <= hi; ++r) {
+    near.clear();
+    ranks_near(sys.grains[i].position, reach, 0, near);
+    for (int r : near) {
       if (r == rank_) continue;
       send_[r].push_back(i);
       Bytes b;

@@ -33,7 +33,7 @@ void DemSettings::read(config::Section& root) {
   s.read("check_interval", check_interval, {"steps", Range::at_least(1), "steps between energy checks"});
   s.read("rebalance_tolerance", rebalance_tolerance,
          {"", Range::non_negative(),
-          "MPI runs: re-cut the x-slabs when a rank owns more than (1 + this) x the mean number of grains"});
+          "MPI runs: re-cut the blocks when a rank owns more than (1 + this) x the mean number of grains"});
 }
 
 namespace {
@@ -549,7 +549,7 @@ void Runner::restore(const std::string& path, const std::string& config_text) {
     throw SchemaError(cat(path, ": a checkpoint of a coupled (wet) run, not of this dry one"));
   }
   // The engine's forces, stats and derived state are recomputed in the next step; decomposed,
-  // every rank read the whole state, and the slabs are cut afresh from it.
+  // every rank read the whole state, and the blocks are cut afresh from it.
   if (domain_) set_domain(domain_);
   log::info("restarting from ", path, " at step ", engine_.step_count, " (t = ", engine_.time, " s)");
 }

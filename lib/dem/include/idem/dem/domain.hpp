@@ -1,23 +1,31 @@
-// Spatial decomposition of the DEM over MPI ranks (issue 8): x-slabs, ghost grains, migration.
+// Spatial decomposition of the DEM over MPI ranks (issue 8): blocks by recursive coordinate
+// bisection, ghost grains, migration.
 //
 // Every rank holds the whole System: the shapes once per rank (they are the memory that
 // matters: level sets and nodes), and every grain's static data (shape, mass, inertia, fixed),
 // indexed by its global number. The moving state of a grain (position, orientation, velocity,
 // angular momentum) is current only where the grain is *owned* (its centre lies in the rank's
-// slab when the Verlet lists were last made) or a *ghost* (within the contact cut-off of the
-// slab: a ghost carries state only). Elsewhere it is stale and never read.
+// block when the Verlet lists were last made) or a *ghost* (within the contact cut-off of the
+// block: a ghost carries state only). Elsewhere it is stale and never read.
+//
+// Blocks: recursive coordinate bisection of the grains' centres. The ranks [r0, r1) are split
+// into ⌊n/2⌋ and the rest, and their grains cut across the longest extent of their bounding box
+// at the matching quantile, down to one rank per block; so a tall column is cut across its
+// height first, a spread deposit along its length, and any rank count is allowed (the blocks
+// are boxes, some of them unbounded outwards). Every rank builds the same tree from the same
+// positions.
 //
 // The engine (engine.hpp) works on owned and ghost grains: it lists the pairs with at least one
 // owned grain, evaluates them, sums the forces on the owned ones and integrates those. A pair
-// across a slab boundary is evaluated on both ranks (each keeps its force on its own grain and
+// across a block boundary is evaluated on both ranks (each keeps its force on its own grain and
 // the same shear history), so no force crosses ranks and no reverse communication is needed.
 //
 // Communication:
 //  - after every step, each owned grain's new state goes to the ranks where it is a ghost
 //    (point to point with the neighbours, update_ghosts);
 //  - when the Verlet lists are rebuilt (a collective decision: some grain moved S/2), grains
-//    whose centre left the slab migrate to their new owner with their shear histories, the
-//    slabs are re-cut at the grains' x quantiles when the load is out of balance by more than
+//    whose centre left the block migrate to their new owner with their shear histories, the
+//    blocks are re-cut from all grains' centres when the load is out of balance by more than
 //    `rebalance_tolerance`, and the ghost lists are made anew (exchange);
 //  - reductions of the statistics and observables (reduce_sum: to rank 0, then broadcast, so
 //    that every rank takes the same decision from the same bits).
@@ -58,15 +66,15 @@ class Domain {
   int size() const { return size_; }
   bool root() const { return rank_ == 0; }
 
-  // Slabs re-cut when the most loaded rank owns more than (1 + this) × the mean.
+  // Blocks re-cut when the most loaded rank owns more than (1 + this) × the mean.
   double rebalance_tolerance = 0.1;
 
-  // The first partition, from the whole initial state (every rank has it): slabs at the x
-  // quantiles of the grains, ownership, no ghosts yet (exchange makes them).
+  // The first partition, from the whole initial state (every rank has it): the blocks of the
+  // grains' centres, ownership, no ghosts yet (exchange makes them).
   void begin(const System& sys);
 
   // At a list rebuild (collective): migration with histories, rebalancing, new ghost lists for
-  // the contact cut-off `cutoff` (m, along x). `history` is the engine's, sorted by key.
+  // the contact cut-off `cutoff` (m). `history` is the engine's, sorted by key.
   void exchange(System& sys, std::vector<PairHistory>& history, double cutoff);
 
   // After the owned grains moved (collective): their states to the ranks where they are ghosts.
@@ -95,19 +103,30 @@ class Domain {
   const std::vector<int>& local() const { return local_; }  // owned and ghosts, ascending
   bool is_owned(int i) const { return role_[i] == kOwned; }
   bool is_local(int i) const { return role_[i] != kNone; }
-  int owner_of(double x) const;
-  const std::vector<double>& bounds() const { return bounds_; }  // size() - 1 slab boundaries (m)
+  int owner_of(const Eigen::Vector3d& x) const;
+  // The cuts, root first: "z = 0.0256 m, x = 0.0031 m, …".
+  std::string describe_cuts() const;
   int ghosts() const { return static_cast<int>(local_.size() - owned_.size()); }
 
   const DomainStats& stats() const { return stats_; }
 
  private:
   enum Role : char { kNone = 0, kOwned = 1, kGhost = 2 };
-  void cut_slabs(std::vector<double> x);
+  // The bisection tree of `points` (every rank the same), and the ranks whose block lies within
+  // `reach` of x along every cut (a superset of those within that distance).
+  struct Node {
+    int axis = -1;      // −1: a leaf
+    double at = 0;      // m: x[axis] < at goes low
+    int low = -1, high = -1;
+    int rank = -1;      // a leaf's rank
+  };
+  void build_tree(std::vector<Eigen::Vector3d> points);
+  int build(std::vector<Eigen::Vector3d>& points, std::size_t begin, std::size_t end, int r0, int r1);
+  void ranks_near(const Eigen::Vector3d& x, double reach, int node, std::vector<int>& out) const;
   void set_roles(const std::vector<int>& owned, const std::vector<int>& ghosts);
 
   int rank_ = 0, size_ = 1, n_ = 0;
-  std::vector<double> bounds_;
+  std::vector<Node> tree_;
   std::vector<char> role_;
   std::vector<int> owned_, local_;
   std::vector<std::vector<int>> send_;   // per rank: owned grains that are ghosts there

@@ -16,7 +16,7 @@
 // which alone holds the recording and writes the run; at the end every rank has the whole final
 // state. A decomposed run's checkpoint is the serial one (rank 0 gathers the states and the shear
 // histories and writes it, when any rank's clock says it is due); a restart reads it on every
-// rank and cuts the slabs afresh, so a run may even restart on another number of ranks.
+// rank and cuts the blocks afresh, so a run may even restart on another number of ranks.
 //
 // Checkpoints hold the whole state (grains, shear histories, frames and observables recorded so
 // far) in double precision, so a restart continues to the same bits as an uninterrupted run.
@@ -45,7 +45,7 @@ struct DemSettings {
   bool analytic_spheres = false;      // exact sphere-sphere contact for exact spheres (opt-in)
   double energy_growth_tolerance = 0.1;  // fraction of the energy in play
   int check_interval = 10;            // steps between energy checks
-  double rebalance_tolerance = 0.1;   // decomposed runs: re-cut the slabs beyond this imbalance
+  double rebalance_tolerance = 0.1;   // decomposed runs: re-cut the blocks beyond this imbalance
 
   void read(config::Section& root);
 };
