@@ -1,9 +1,10 @@
 // Scaling of the decomposed DEM (issue 8; dem/domain.hpp): run under mpirun.
 //
 //   mpirun -n P bench_mpi run ASSEMBLY [--steps N] [--threads T] [--label L] [--header]
-//                             [--state-out FILE] [--reference FILE]
+//                             [--state-out FILE] [--reference FILE] [--axes xyz|x|...]
 //       N DEM steps of ASSEMBLY (the collapse column, or one advanced by `bench_dem prepare`) on P
-//       ranks (P = 1: the serial engine, no domain), one CSV row on stdout:
+//       ranks (P = 1: the serial engine, no domain; --axes: the axes the blocks are cut across,
+//       simulate.decomposition_axes), one CSV row on stdout:
 //         solver,case,ranks,threads,grains,steps,wall_s,grain_steps_per_s,compute_s_max,compute_s_mean,
 //         halo_s_mean,exchange_s_mean,reduce_s_mean,ghosts_mean,owned_max,owned_mean,halo_bytes_per_step,
 //         halo_messages_per_step,exchanges,migrated,exchange_bytes_per_exchange,max_position_error_m
@@ -23,7 +24,7 @@
 //   bench_mpi model MEASURED.csv [--ranks 64,512] [--grains-per-rank G]
 //       The cost model from the rows of `run` (1 and 2 ranks of one case): per step
 //         T(P) = c_g · N/P · λ + h(P) + r · log2(P) + x / k,
-//       c_g the compute per grain-step (1 rank), λ the imbalance max/mean owned, h the halo per step
+//       c_g the compute per grain-step (1 rank), λ the compute imbalance max/mean, h the halo per step
 //       (an inner block of a column has two faces: the 2-rank figure per face, doubled), r the cost of one reduction
 //       round (the 2-rank reductions are one round), x the cost of one exchange and k the steps
 //       between exchanges; rows for strong scaling (the measured N) and weak scaling (G grains per rank).
@@ -89,6 +90,8 @@ int cmd_run(const Args& a, const mpi::Environment& env) {
   std::optional<dem::Domain> domain;
   if (env.size() > 1) {
     domain.emplace(n);
+    const std::string axes = a.str("axes", "xyz");
+    for (int k = 0; k < 3; ++k) domain->cut_axes[k] = axes.find("xyz"[k]) != std::string::npos;
     runner.set_domain(&*domain);
   }
   MPI_Barrier(MPI_COMM_WORLD);
@@ -227,7 +230,8 @@ int cmd_model(const Args& a) {
   auto v = [&](int ranks, const std::string& c) { return std::atof(rows[ranks][index(c)].c_str()); };
   const double N = v(1, "grains"), steps1 = v(1, "steps"), steps2 = v(2, "steps");
   const double cg = v(1, "wall_s") / (steps1 * N);                 // s per grain-step
-  const double imbalance = v(2, "owned_max") / v(2, "owned_mean");
+  // The work imbalance as measured (the re-cut balances work, not grain counts).
+  const double imbalance = v(2, "compute_s_max") / v(2, "compute_s_mean");
   const double halo_face = v(2, "halo_s_mean") / steps2;           // one face (each of 2 ranks has one)
   const double ghosts_face = v(2, "ghosts_mean");
   const double round = v(2, "reduce_s_mean") / steps2;             // one round of the reductions per step

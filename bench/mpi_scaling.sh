@@ -4,7 +4,9 @@
 #
 #   mpi_scaling.csv     bench_mpi rows (bench/bench_mpi.cpp): strong scaling, the COLUMNS x LAYERS
 #                       column (default 40 x 125 = 5,000 grains) on 1 and 2 ranks; weak scaling,
-#                       half its columns on 1 rank beside the whole on 2; each row's
+#                       half its columns on 1 rank beside the whole on 2; the 2-rank rows twice,
+#                       blocks (the default bisection) and x-slabs (`strong_x_slabs`,
+#                       `weak_x_slabs`: --axes x); each row's
 #                       max_position_error_m against the 1-rank run of its column (0: bit for bit)
 #   mpi_cost_model.csv  the model fitted to the strong-scaling rows, projected to 64 and 512 ranks
 #                       (strong: the same column; weak: the 1-rank column's grains per rank)
@@ -52,7 +54,7 @@ median_row() {  # ranks assembly label reference
   local rows=() row
   for r in $(seq 1 "$REPEAT"); do
     row=$("$MPIRUN" -n "$1" "$BIN/bench_mpi" run "$2" --steps "$STEPS" --threads "$THREADS" --label "$3" \
-      ${4:+--reference "$4"} ${5:+--state-out "$5"})
+      ${4:+--reference "$4"} ${5:+--state-out "$5"} ${AXES:+--axes "$AXES"})
     rows+=("$row")
   done
   printf '%s\n' "${rows[@]}" | sort -t, -k7,7g | sed -n "$(( (REPEAT + 1) / 2 ))p"
@@ -67,13 +69,15 @@ N=$((COLUMNS * LAYERS))
 log "strong: $N grains on 1 and 2 ranks, $STEPS steps, $THREADS thread(s) per rank"
 R=$(median_row 1 "$FULL" "column_${N}" "" "$WORK/full_1rank.bin"); echo "strong,$R" >> "$T"
 R=$(median_row 2 "$FULL" "column_${N}" "$WORK/full_1rank.bin"); echo "strong,$R" >> "$T"
+R=$(AXES=x median_row 2 "$FULL" "column_${N}_x_slabs" "$WORK/full_1rank.bin"); echo "strong_x_slabs,$R" >> "$T"
 log "weak: $((HALF * LAYERS)) grains on 1 rank, $N on 2"
 R=$(median_row 1 "$HALFP" "column_$((HALF * LAYERS))" "" "$WORK/half_1rank.bin"); echo "weak,$R" >> "$T"
 echo "weak,$(grep '^strong,' "$T" | tail -1 | cut -d, -f2-)" >> "$T"
+echo "weak_x_slabs,$(grep '^strong_x_slabs,' "$T" | tail -1 | cut -d, -f2-)" >> "$T"
 mv "$T" "$OUT/mpi_scaling.csv"
 
 M="$OUT/.mpi_cost_model.csv.part"
-grep -v '^weak,' "$OUT/mpi_scaling.csv" | cut -d, -f2- > "$WORK/strong.csv"
+grep -v '^weak\|^strong_x_slabs\|^weak_x_slabs' "$OUT/mpi_scaling.csv" | cut -d, -f2- > "$WORK/strong.csv"
 "$BIN/bench_mpi" model "$WORK/strong.csv" --ranks 1,2,64,512 --grains-per-rank $((HALF * LAYERS)) > "$M"
 mv "$M" "$OUT/mpi_cost_model.csv"
 # The wet box's pressure solve (the part of the fluid decomposed so far): the tank's 480 x 12 x 515

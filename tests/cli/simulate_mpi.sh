@@ -27,11 +27,12 @@ h5diff -q -p 1e-12 serial.h5 mpi.h5 /observables >/dev/null 2>&1 \
   && pass "/observables within 1e-12 relative" || fail "/observables differ: $(h5diff -p 1e-12 serial.h5 mpi.h5 /observables 2>&1 | head -5)"
 ls -a | grep -q '\.part-' && fail "a temporary was left" || pass "no temporary left"
 
-# Blocks re-cut at every list rebuild (rebalance_tolerance 0): grains move between blocks whose
-# bounds change under them; still the serial trajectories.
+# Slabs along x re-cut at every list rebuild (decomposition_axes x, rebalance_tolerance 0): grains
+# move between slabs whose bounds change under them; still the serial trajectories.
 run mpirun -n 2 "$BIN/simulate" --threads 1 assemblies/M01.h5 --set simulate.end_time=0.1 \
-  --set simulate.rebalance_tolerance=0 -o recut.h5
-expect_rc 0 "mpirun -n 2 simulate, blocks re-cut at every rebuild"
+  --set simulate.rebalance_tolerance=0 --set simulate.decomposition_axes=x -o recut.h5
+expect_rc 0 "mpirun -n 2 simulate, x-slabs re-cut at every rebuild"
+expect_err "bisection cuts x = " "the cut is across x"
 cuts=$(sed -n 's/.* grains left this rank, \([0-9]*\) re-cuts.*/\1/p' err.txt | head -1)
 [ "${cuts:-0}" -gt 0 ] && pass "the blocks were re-cut ($cuts times)" || fail "no re-cut happened"
 run "$BIN/simulate" -q --threads 1 assemblies/M01.h5 --set simulate.end_time=0.1 -o serial01.h5

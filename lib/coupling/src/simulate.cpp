@@ -85,10 +85,10 @@ void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx, co
   if (ctx.mpi().size() > 1) {
     domain.emplace(static_cast<int>(system.grains.size()));
     domain->rebalance_tolerance = o.dem.rebalance_tolerance;
+    for (int a = 0; a < 3; ++a) domain->cut_axes[a] = o.dem.decomposition_axes.find("xyz"[a]) != std::string::npos;
     runner.set_domain(&*domain);
     log::info("decomposed over ", domain->size(), " MPI ranks in blocks (bisection cuts ", domain->describe_cuts(),
-              "; re-cut when a rank holds ",
-              100 * (1 + domain->rebalance_tolerance), " % of the mean)");
+              "; re-cut when a rank's work exceeds ", 100 * (1 + domain->rebalance_tolerance), " % of the mean)");
   }
   const std::string restart = ctx.args().get("restart");
   if (!restart.empty()) runner.restore(restart, config_text);

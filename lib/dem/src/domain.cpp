@@ -124,7 +124,7 @@ void Domain::ranks_near(const Eigen::Vector3d& x, double reach, int node, std::v
   if (x[n.axis] + reach >= n.at) ranks_near(x, reach, n.high, out);
 }
 
-int Domain::build(std::vector<Eigen::Vector3d>& points, std::size_t begin, std::size_t end, int r0, int r1) {
+int Domain::build(std::vector<Weighted>& points, std::size_t begin, std::size_t end, int r0, int r1) {
   const int self = static_cast<int>(tree_.size());
   tree_.emplace_back();
   if (r1 - r0 == 1) {
@@ -135,27 +135,35 @@ int Domain::build(std::vector<Eigen::Vector3d>& points, std::size_t begin, std::
   // the low half's share of the ranks.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = begin; i < end; ++i) {
-    lo = lo.cwiseMin(points[i]);
-    hi = hi.cwiseMax(points[i]);
+    lo = lo.cwiseMin(points[i].x);
+    hi = hi.cwiseMax(points[i].x);
   }
-  int axis = 0;
-  for (int a = 1; a < 3; ++a)
-    if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+  int axis = -1;
+  for (int a = 0; a < 3; ++a)
+    if (cut_axes[a] && (axis < 0 || hi[a] - lo[a] > hi[axis] - lo[axis])) axis = a;
+  if (axis < 0) throw std::logic_error("dem::Domain: no axis to cut across");
   const int ranks = r1 - r0, low_ranks = ranks / 2;
   const std::size_t n = end - begin;
-  std::sort(points.begin() + begin, points.begin() + end,
-            [axis](const Eigen::Vector3d& p, const Eigen::Vector3d& q) { return p[axis] < q[axis]; });
+  std::stable_sort(points.begin() + begin, points.begin() + end,
+                   [axis](const Weighted& p, const Weighted& q) { return p.x[axis] < q.x[axis]; });
   double at;
   if (n >= 2) {
-    const std::size_t k = std::clamp<std::size_t>(n * low_ranks / ranks, 1, n - 1);
-    at = 0.5 * (points[begin + k - 1][axis] + points[begin + k][axis]);
+    // The first k grains carry the low ranks' share of the work (at least one grain each side).
+    double total = 0;
+    for (std::size_t i = begin; i < end; ++i) total += points[i].w;
+    const double share = total * low_ranks / ranks;
+    std::size_t k = 0;
+    double sum = 0;
+    while (k < n && sum + 0.5 * points[begin + k].w < share) sum += points[begin + k++].w;
+    k = std::clamp<std::size_t>(k, 1, n - 1);
+    at = 0.5 * (points[begin + k - 1].x[axis] + points[begin + k].x[axis]);
   } else {
-    at = n == 1 ? points[begin][axis] : 0.0;
+    at = n == 1 ? points[begin].x[axis] : 0.0;
   }
   // The points below the cut go low (those equal to it go high, as owner_of sends them).
   const std::size_t split = static_cast<std::size_t>(
       std::partition_point(points.begin() + begin, points.begin() + end,
-                           [&](const Eigen::Vector3d& p) { return p[axis] < at; }) -
+                           [&](const Weighted& p) { return p.x[axis] < at; }) -
       points.begin());
   tree_[self].axis = axis;
   tree_[self].at = at;
@@ -166,10 +174,11 @@ int Domain::build(std::vector<Eigen::Vector3d>& points, std::size_t begin, std::
   return self;
 }
 
-void Domain::build_tree(std::vector<Eigen::Vector3d> points) {
+void Domain::build_tree(std::vector<Weighted> points) {
   // The same order on every rank whatever order the points came in, so the same tree.
-  std::sort(points.begin(), points.end(), [](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
-    return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3);
+  std::sort(points.begin(), points.end(), [](const Weighted& p, const Weighted& q) {
+    if (p.x != q.x) return std::lexicographical_compare(p.x.data(), p.x.data() + 3, q.x.data(), q.x.data() + 3);
+    return p.w < q.w;
   });
   tree_.clear();
   build(points, 0, points.size(), 0, size_);
@@ -196,35 +205,43 @@ void Domain::set_roles(const std::vector<int>& owned, const std::vector<int>& gh
 
 void Domain::begin(const System& sys) {
   if (static_cast<int>(sys.grains.size()) != n_) throw std::logic_error("dem::Domain: grain count changed");
-  std::vector<Eigen::Vector3d> x(n_);
-  for (int i = 0; i < n_; ++i) x[i] = sys.grains[i].position;
+  std::vector<Weighted> x(n_);
+  for (int i = 0; i < n_; ++i) x[i] = {sys.grains[i].position, 1.0};
   build_tree(x);
   std::vector<int> owned;
   for (int i = 0; i < n_; ++i)
-    if (owner_of(x[i]) == rank_) owned.push_back(i);
+    if (owner_of(sys.grains[i].position) == rank_) owned.push_back(i);
   for (auto& s : send_) s.clear();
   for (auto& r : recv_) r.clear();
   set_roles(owned, {});
 }
 
-void Domain::exchange(System& sys, std::vector<PairHistory>& history, double cutoff) {
+void Domain::exchange(System& sys, std::vector<PairHistory>& history, double cutoff, const std::vector<double>* work) {
   Timer timer;
   ++stats_.exchanges;
-  // Rebalancing: the blocks re-cut from every grain's centre.
-  int mine = static_cast<int>(owned_.size()), most = 0;
-  MPI_Allreduce(&mine, &most, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  if (size_ > 1 && most > (1.0 + rebalance_tolerance) * n_ / size_) {
+  // Rebalancing: the blocks re-cut from every grain's centre and work.
+  auto weight = [&](int i) { return work && (*work)[i] > 0 ? (*work)[i] : 1.0; };
+  int mine = static_cast<int>(owned_.size());
+  double load = 0, most = 0, total_load = 0;
+  for (int i : owned_) load += weight(i);
+  MPI_Allreduce(&load, &most, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(&load, &total_load, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  if (size_ > 1 && most > (1.0 + rebalance_tolerance) * total_load / size_) {
     std::vector<double> x;
-    for (int i : owned_) x.insert(x.end(), sys.grains[i].position.data(), sys.grains[i].position.data() + 3);
-    int values = 3 * mine;
+    for (int i : owned_) {
+      x.insert(x.end(), sys.grains[i].position.data(), sys.grains[i].position.data() + 3);
+      x.push_back(weight(i));
+    }
+    int values = 4 * mine;
     std::vector<int> counts(size_), displs(size_);
     MPI_Allgather(&values, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
     int total = 0;
     for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
     std::vector<double> all(std::max(total, 1));
     MPI_Allgatherv(x.data(), values, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
-    std::vector<Eigen::Vector3d> points(total / 3);
-    for (int k = 0; k < total / 3; ++k) points[k] = {all[3 * k], all[3 * k + 1], all[3 * k + 2]};
+    std::vector<Weighted> points(total / 4);
+    for (int k = 0; k < total / 4; ++k)
+      points[k] = {Eigen::Vector3d(all[4 * k], all[4 * k + 1], all[4 * k + 2]), all[4 * k + 3]};
     build_tree(std::move(points));  // sorted inside: the same tree on every rank
     ++stats_.rebalances;
   }

@@ -39,7 +39,11 @@ void Engine::build_candidates() {
   node_skin_ = 0.025 * rmax;
   // Decomposed: migration and the ghosts within reach of a candidate pair (centres closer
   // than two bounding radii and the skin) before the lists are made.
-  if (domain_) domain_->exchange(sys_, history_, 2.0 * rmax + skin_);
+  if (domain_) {
+    work_.resize(n, 0.0);
+    domain_->exchange(sys_, history_, 2.0 * rmax + skin_, &work_);
+    std::fill(work_.begin(), work_.end(), 0.0);
+  }
   const std::vector<int>& local = this->local();
   auto owned = [&](int i) { return !domain_ || domain_->is_owned(i); };
   reference_.resize(n);
@@ -259,6 +263,11 @@ void Engine::compute_forces(double dt) {
       wall_power_ += r.force_a.dot(sys_.walls[-p.b - 1].velocity);
     }
     if (r.contact_nodes) next.push_back(std::move(r.history));
+    if (domain_) {  // the work of the pair, for the re-cut (domain.hpp)
+      const double checks = static_cast<double>(r.node_checks);
+      if (mine) work_[p.a] += p.b >= 0 ? 0.5 * checks : checks;
+      if (p.b >= 0 && owned(p.b)) work_[p.b] += 0.5 * checks;
+    }
     if (!mine) continue;
     stats_.node_checks += r.node_checks;
     if (r.contact_nodes) {
@@ -273,6 +282,8 @@ void Engine::compute_forces(double dt) {
     }
   }
   history_.swap(next);
+  if (domain_)
+    for (int i : this->owned()) work_[i] += 1.0;
   for (int i : this->owned()) {
     const Grain& g = sys_.grains[i];
     force_[i] += g.mass * sys_.gravity + g.external_force;

@@ -33,7 +33,11 @@ void DemSettings::read(config::Section& root) {
   s.read("check_interval", check_interval, {"steps", Range::at_least(1), "steps between energy checks"});
   s.read("rebalance_tolerance", rebalance_tolerance,
          {"", Range::non_negative(),
-          "MPI runs: re-cut the blocks when a rank owns more than (1 + this) x the mean number of grains"});
+          "MPI runs: re-cut the blocks when a rank's work exceeds (1 + this) x the mean"});
+  s.read("decomposition_axes", decomposition_axes,
+         {"", {}, "MPI runs: the axes the bisection cuts across: xyz (blocks) or one of them (slabs), e.g. x"});
+  if (decomposition_axes.empty() || decomposition_axes.find_first_not_of("xyz") != std::string::npos)
+    s.fail("decomposition_axes", cat("expected letters among x, y, z (e.g. xyz, xz, x), got '", decomposition_axes, "'"));
 }
 
 namespace {

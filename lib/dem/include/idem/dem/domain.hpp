@@ -8,9 +8,12 @@
 // block when the Verlet lists were last made) or a *ghost* (within the contact cut-off of the
 // block: a ghost carries state only). Elsewhere it is stale and never read.
 //
-// Blocks: recursive coordinate bisection of the grains' centres. The ranks [r0, r1) are split
-// into ⌊n/2⌋ and the rest, and their grains cut across the longest extent of their bounding box
-// at the matching quantile, down to one rank per block; so a tall column is cut across its
+// Blocks: recursive coordinate bisection of the grains' centres, weighted by their work. The
+// ranks [r0, r1) are split into ⌊n/2⌋ and the rest, and their grains cut across the longest
+// extent of their bounding box where the low side holds the matching share of the work, down to
+// one rank per block. A grain's work is 1 per step plus half the node checks of each of its pairs
+// (all of them for a wall pair) since the last exchange, as the engine counts them (at the
+// start, 1 each): a dense deposit weighs more than grains in flight; so a tall column is cut across its
 // height first, a spread deposit along its length, and any rank count is allowed (the blocks
 // are boxes, some of them unbounded outwards). Every rank builds the same tree from the same
 // positions.
@@ -38,6 +41,7 @@
 // check) are added in another order and agree with the serial ones to rounding (1e-15 relative).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -66,8 +70,11 @@ class Domain {
   int size() const { return size_; }
   bool root() const { return rank_ == 0; }
 
-  // Blocks re-cut when the most loaded rank owns more than (1 + this) × the mean.
+  // Blocks re-cut when the most loaded rank's work exceeds (1 + this) × the mean.
   double rebalance_tolerance = 0.1;
+  // The axes the bisection may cut across (set before begin()): all three (blocks), or one only
+  // (slabs: e.g. x alone for a column that spreads along x).
+  std::array<bool, 3> cut_axes{true, true, true};
 
   // The first partition, from the whole initial state (every rank has it): the blocks of the
   // grains' centres, ownership, no ghosts yet (exchange makes them).
@@ -75,7 +82,8 @@ class Domain {
 
   // At a list rebuild (collective): migration with histories, rebalancing, new ghost lists for
   // the contact cut-off `cutoff` (m). `history` is the engine's, sorted by key.
-  void exchange(System& sys, std::vector<PairHistory>& history, double cutoff);
+  // `work` (per grain, global index; read for the owned ones; null: 1 each) weighs the re-cut.
+  void exchange(System& sys, std::vector<PairHistory>& history, double cutoff, const std::vector<double>* work = nullptr);
 
   // After the owned grains moved (collective): their states to the ranks where they are ghosts.
   void update_ghosts(System& sys);
@@ -120,8 +128,12 @@ class Domain {
     int low = -1, high = -1;
     int rank = -1;      // a leaf's rank
   };
-  void build_tree(std::vector<Eigen::Vector3d> points);
-  int build(std::vector<Eigen::Vector3d>& points, std::size_t begin, std::size_t end, int r0, int r1);
+  struct Weighted {
+    Eigen::Vector3d x;
+    double w;
+  };
+  void build_tree(std::vector<Weighted> points);
+  int build(std::vector<Weighted>& points, std::size_t begin, std::size_t end, int r0, int r1);
   void ranks_near(const Eigen::Vector3d& x, double reach, int node, std::vector<int>& out) const;
   void set_roles(const std::vector<int>& owned, const std::vector<int>& ghosts);
 

@@ -102,6 +102,7 @@ class Engine {
   std::vector<PairResult> results_;
   std::vector<PairHistory> history_;
   std::vector<Eigen::Vector3d> force_, torque_;
+  std::vector<double> work_;                  // decomposed: each owned grain's work since the last exchange
   ContactStats stats_;
   double wall_power_ = 0;
 };

@@ -46,6 +46,7 @@ struct DemSettings {
   double energy_growth_tolerance = 0.1;  // fraction of the energy in play
   int check_interval = 10;            // steps between energy checks
   double rebalance_tolerance = 0.1;   // decomposed runs: re-cut the blocks beyond this imbalance
+  std::string decomposition_axes = "xyz";  // decomposed runs: the axes the blocks are cut across
 
   void read(config::Section& root);
 };
