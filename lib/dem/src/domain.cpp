@@ -89,6 +89,27 @@ std::vector<char> alltoallv(const std::vector<std::vector<char>>& out, int size,
   return recv;
 }
 
+// Every rank's `mine` concatenated in rank order, on every rank (`everywhere`) or on rank 0 only
+// (the others get nothing); collective.
+template <class T>
+std::vector<T> gather_all_ranks(const std::vector<T>& mine, MPI_Datatype type, bool everywhere, int rank, int size) {
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(size), displs(size);
+  if (everywhere) MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  else MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<T> out;
+  if (everywhere || rank == 0) {
+    int total = 0;
+    for (int r = 0; r < size; ++r) displs[r] = total, total += counts[r];
+    out.resize(total);
+  }
+  if (everywhere)
+    MPI_Allgatherv(mine.data(), count, type, out.data(), counts.data(), displs.data(), type, MPI_COMM_WORLD);
+  else
+    MPI_Gatherv(mine.data(), count, type, out.data(), counts.data(), displs.data(), type, 0, MPI_COMM_WORLD);
+  return out;
+}
+
 int pair_grain_b(std::uint64_t key) { return static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffu)); }
 int pair_grain_a(std::uint64_t key) { return static_cast<int>(key >> 32); }
 
@@ -221,7 +242,6 @@ void Domain::exchange(System& sys, std::vector<PairHistory>& history, double cut
   ++stats_.exchanges;
   // Rebalancing: the blocks re-cut from every grain's centre and work.
   auto weight = [&](int i) { return work && (*work)[i] > 0 ? (*work)[i] : 1.0; };
-  int mine = static_cast<int>(owned_.size());
   double load = 0, most = 0, total_load = 0;
   for (int i : owned_) load += weight(i);
   MPI_Allreduce(&load, &most, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
@@ -232,13 +252,8 @@ void Domain::exchange(System& sys, std::vector<PairHistory>& history, double cut
       x.insert(x.end(), sys.grains[i].position.data(), sys.grains[i].position.data() + 3);
       x.push_back(weight(i));
     }
-    int values = 4 * mine;
-    std::vector<int> counts(size_), displs(size_);
-    MPI_Allgather(&values, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    int total = 0;
-    for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
-    std::vector<double> all(std::max(total, 1));
-    MPI_Allgatherv(x.data(), values, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    const std::vector<double> all = gather_all_ranks(x, MPI_DOUBLE, true, rank_, size_);
+    const int total = static_cast<int>(all.size());
     std::vector<Weighted> points(total / 4);
     for (int k = 0; k < total / 4; ++k)
       points[k] = {Eigen::Vector3d(all[4 * k], all[4 * k + 1], all[4 * k + 2]), all[4 * k + 3]};
@@ -387,18 +402,9 @@ std::vector<double> owned_rows(const System& sys, const std::vector<int>& owned)
 
 void Domain::gather_to_root(System& sys) {
   Timer timer;
-  const std::vector<double> mine = owned_rows(sys, owned_);
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(size_), displs(size_);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  int total = 0;
-  std::vector<double> all;
+  const std::vector<double> all = gather_all_ranks(owned_rows(sys, owned_), MPI_DOUBLE, false, rank_, size_);
   if (root()) {
-    for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
-    all.resize(std::max(total, 1));
-  }
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  if (root()) {
+    const int total = static_cast<int>(all.size());
     if (total != n_ * (kState + 1))
       throw std::logic_error(cat("dem::Domain: ", total / (kState + 1), " grains owned over the ranks, the system has ", n_));
     for (int at = 0; at < total; at += kState + 1)
@@ -408,15 +414,8 @@ void Domain::gather_to_root(System& sys) {
 }
 
 void Domain::gather_all(System& sys) {
-  const std::vector<double> mine = owned_rows(sys, owned_);
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(size_), displs(size_);
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  int total = 0;
-  for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
-  std::vector<double> all(std::max(total, 1));
-  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
-  for (int at = 0; at + kState + 1 <= total; at += kState + 1)
+  const std::vector<double> all = gather_all_ranks(owned_rows(sys, owned_), MPI_DOUBLE, true, rank_, size_);
+  for (std::size_t at = 0; at + kState + 1 <= all.size(); at += kState + 1)
     unpack_state(all.data() + at + 1, sys.grains[static_cast<size_t>(all[at])]);
 }
 
@@ -430,19 +429,10 @@ void Domain::gather_histories(std::vector<PairHistory>& history) const {
       b.put(e.force, 3);
     }
   }
-  int count = static_cast<int>(b.data.size());
-  std::vector<int> counts(size_), displs(size_);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  int total = 0;
-  std::vector<char> all;
-  if (root()) {
-    for (int r = 0; r < size_; ++r) displs[r] = total, total += counts[r];
-    all.resize(std::max(total, 1));
-  }
-  MPI_Gatherv(b.data.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+  const std::vector<char> all = gather_all_ranks(b.data, MPI_BYTE, false, rank_, size_);
   if (!root()) return;
   history.clear();
-  Reader rd{all.data(), all.data() + total};
+  Reader rd{all.data(), all.data() + all.size()};
   while (rd.p < rd.end) {
     PairHistory ph;
     ph.key = rd.get<std::uint64_t>();
