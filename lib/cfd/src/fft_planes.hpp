@@ -9,6 +9,7 @@
 #include <mutex>
 #include <vector>
 
+#include "idem/cfd/grid.hpp"
 #include "idem/cfd/poisson.hpp"
 
 namespace idem::cfd::detail {
@@ -24,6 +25,13 @@ inline bool is_dirichlet_hi(PoissonAxis a) {
 std::mutex& planner_mutex();
 // FFTW's threads, run as TBB tasks (once per process; call under planner_mutex()).
 void init_fftw_threads();
+
+// The Thomas factors of mode (i, j)'s tridiagonal system along z (off-diagonals a = 1/h_z²,
+// diagonal λ_x,i + λ_y,j − 2a with the z closures: Neumann +a, Dirichlet −a at an end), for k in
+// [0, nz) at inv[k·stride] and cp[k·stride]. The null mode (λ = 0 with no Dirichlet end along z)
+// has φ_0 = 0 in place of its first row; returns whether this mode is it.
+bool thomas_factors(const Grid& grid, const std::array<PoissonAxis, 3>& axes, int i, int j, double* inv, double* cp,
+                    std::size_t stride);
 
 // The forward and backward transforms along x and y (each axis by its closure's real-to-real
 // kind) of `planes` planes of nx × ny values, [plane][y][x], in place in `buf` (fftw_malloc'ed,

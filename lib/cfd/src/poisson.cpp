@@ -42,6 +42,34 @@ void init_fftw_threads() {
   });
 }
 
+bool thomas_factors(const Grid& grid, const std::array<PoissonAxis, 3>& axes, int i, int j, double* inv, double* cp,
+                    std::size_t stride) {
+  const int nx = grid.cells[0], ny = grid.cells[1], nz = grid.cells[2];
+  const double hz = grid.spacing(2), a = 1.0 / (hz * hz);
+  const bool dlo = is_dirichlet_lo(axes[2]), dhi = is_dirichlet_hi(axes[2]);
+  const double lxy =
+      poisson_eigenvalue(axes[0], i, nx, grid.spacing(0)) + poisson_eigenvalue(axes[1], j, ny, grid.spacing(1));
+  const bool pinned = lxy == 0.0 && !dlo && !dhi;
+  double cprev = 0;
+  for (int k = 0; k < nz; ++k) {
+    double diag = lxy - 2.0 * a;
+    if (k == 0) diag += dlo ? -a : a;
+    if (k == nz - 1) diag += dhi ? -a : a;
+    const std::size_t q = static_cast<std::size_t>(k) * stride;
+    if (pinned && k == 0) {
+      inv[q] = 1.0;
+      cp[q] = 0.0;
+      cprev = 0.0;
+      continue;
+    }
+    const double denom = diag - (k > 0 ? a * cprev : 0.0);
+    inv[q] = 1.0 / denom;
+    cp[q] = (k < nz - 1) ? a * inv[q] : 0.0;
+    cprev = cp[q];
+  }
+  return pinned;
+}
+
 PlaneTransforms::PlaneTransforms(int nx, int ny, int planes, const std::array<PoissonAxis, 3>& axes, unsigned flags,
                                  double* buf)
     : nx_(nx), n_(static_cast<std::size_t>(nx) * ny * planes), buf_(buf) {
@@ -313,39 +341,18 @@ class FftTridiagonalPoisson final : public PoissonSolver {
     std::fill(buf_, buf_ + n_, 0.0);
     // The tridiagonal system of each mode: off-diagonals a = 1/h_z², diagonal λ_xy − 2a with the
     // end closures (Neumann +a, Dirichlet −a). Thomas factors, stored [z][mode].
-    const double hz = grid.spacing(2), a = 1.0 / (hz * hz);
-    a_ = a;
-    const bool dlo = is_dirichlet_lo(axes[2]), dhi = is_dirichlet_hi(axes[2]);
+    const double hz = grid.spacing(2);
+    a_ = 1.0 / (hz * hz);
     cp_.assign(n_, 0.0);
     inv_.assign(n_, 0.0);
     singular_ = false;
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t m = static_cast<std::size_t>(j) * nx + i;
-        const double lxy = poisson_eigenvalue(axes[0], i, nx, grid.spacing(0)) +
-                           poisson_eigenvalue(axes[1], j, ny, grid.spacing(1));
         // The null mode (every closure Neumann or periodic): φ_0 = 0 replaces the first row.
-        const bool pinned = lxy == 0.0 && !dlo && !dhi;
-        if (pinned) {
+        if (detail::thomas_factors(grid, axes, i, j, inv_.data() + m, cp_.data() + m, modes_)) {
           singular_ = true;
           pinned_mode_ = m;
-        }
-        double cprev = 0;
-        for (int k = 0; k < nz_; ++k) {
-          double diag = lxy - 2.0 * a;
-          if (k == 0) diag += dlo ? -a : a;
-          if (k == nz_ - 1) diag += dhi ? -a : a;
-          const std::size_t q = static_cast<std::size_t>(k) * modes_ + m;
-          if (pinned && k == 0) {
-            inv_[q] = 1.0;
-            cp_[q] = 0.0;
-            cprev = 0.0;
-            continue;
-          }
-          const double denom = diag - (k > 0 ? a * cprev : 0.0);
-          inv_[q] = 1.0 / denom;
-          cp_[q] = (k < nz_ - 1) ? a * inv_[q] : 0.0;
-          cprev = cp_[q];
         }
       }
   }

@@ -86,33 +86,13 @@ MpiFftPoisson::MpiFftPoisson(const Grid& grid, const std::array<PoissonAxis, 3>&
   // Thomas factors of this rank's modes, computed as the serial solver computes them.
   const double hz = grid.spacing(2);
   s.a = 1.0 / (hz * hz);
-  const bool dlo = detail::is_dirichlet_lo(axes[2]), dhi = detail::is_dirichlet_hi(axes[2]);
   s.cp.assign(static_cast<std::size_t>(s.local_modes) * s.nz, 0.0);
   s.inv.assign(s.cp.size(), 0.0);
   for (std::ptrdiff_t lm = 0; lm < s.local_modes; ++lm) {
-    const std::size_t m = static_cast<std::size_t>(s.mode0 + lm);
-    const int i = static_cast<int>(m % s.nx), j = static_cast<int>(m / s.nx);
-    const double lxy =
-        poisson_eigenvalue(axes[0], i, s.nx, grid.spacing(0)) + poisson_eigenvalue(axes[1], j, s.ny, grid.spacing(1));
-    const bool pinned = lxy == 0.0 && !dlo && !dhi;
-    if (pinned) s.pinned = lm;
-    double cprev = 0;
-    for (int k = 0; k < s.nz; ++k) {
-      double diag = lxy - 2.0 * s.a;
-      if (k == 0) diag += dlo ? -s.a : s.a;
-      if (k == s.nz - 1) diag += dhi ? -s.a : s.a;
-      const std::size_t q = static_cast<std::size_t>(lm) * s.nz + k;
-      if (pinned && k == 0) {
-        s.inv[q] = 1.0;
-        s.cp[q] = 0.0;
-        cprev = 0.0;
-        continue;
-      }
-      const double denom = diag - (k > 0 ? s.a * cprev : 0.0);
-      s.inv[q] = 1.0 / denom;
-      s.cp[q] = (k < s.nz - 1) ? s.a * s.inv[q] : 0.0;
-      cprev = s.cp[q];
-    }
+    const std::size_t m = static_cast<std::size_t>(s.mode0 + lm), at = static_cast<std::size_t>(lm) * s.nz;
+    if (detail::thomas_factors(grid, axes, static_cast<int>(m % s.nx), static_cast<int>(m / s.nx), s.inv.data() + at,
+                               s.cp.data() + at, 1))
+      s.pinned = lm;
   }
   // Singular when the null mode exists (a constant is in the kernel): every closure Neumann or periodic.
   int mine = s.pinned >= 0 ? 1 : 0, any = 0;
