@@ -56,6 +56,7 @@ idem_cli_test(simulate_wet)
 idem_unit_test(test_sweep SOURCES unit/sweep/test_sweep.cpp DEPENDS idem::sweep)
 idem_cli_test(sweep_mpi LABELS mpi TIMEOUT 600)
 idem_cli_test(simulate_mpi LABELS mpi TIMEOUT 600)
+idem_cli_test(simulate_mpi_wet LABELS mpi TIMEOUT 600)
 # The distributed Poisson solver on 2 ranks (its own main initialises MPI).
 add_executable(test_poisson_mpi unit/cfd/test_poisson_mpi.cpp)
 target_link_libraries(test_poisson_mpi PRIVATE idem::cfd MPI::MPI_C GTest::gtest)

@@ -6,4 +6,6 @@
 idem_module(coupling
   SOURCES src/simulate.cpp src/solid_fraction.cpp src/rigid_velocity.cpp src/hydrodynamic_force.cpp
           src/interpolated_velocity.cpp src/coupled_step.cpp src/wet_run.cpp
-  DEPENDS idem::dem idem::cfd idem::io TBB::tbb)
+  DEPENDS idem::dem idem::cfd idem::io TBB::tbb
+  PRIVATE_DEPENDS MPI::MPI_C)
+target_compile_definitions(idem_coupling PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)

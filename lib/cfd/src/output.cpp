@@ -211,6 +211,15 @@ void FluidRunWriter::write_frame(const FluidSolver& solver, const std::vector<do
   times_.push_back(time);
 }
 
+void FluidRunWriter::take_part(const FluidSolver& solver) {
+  std::vector<double> scratch;
+  solver.cell_velocities(scratch);
+  solver.cell_pressures(scratch);
+  solver.kinetic_energy();
+  solver.max_divergence();
+  solver.max_velocity();
+}
+
 void FluidRunWriter::save_frames(const h5::Group& g) const {
   g.write("step", std::vector<std::int64_t>(steps_.begin(), steps_.end()));
   g.write("time", times_);

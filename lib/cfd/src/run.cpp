@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "idem/cfd/output.hpp"
 #include "idem/cfd/solver.hpp"
@@ -16,8 +17,8 @@
 namespace idem::cfd {
 
 FluidRunSummary run_fluid(const FluidOptions& fluid, const SimulateOptions& simulate, const std::string& output,
-                          const h5::FileInfo& info) {
-  FluidSolver solver(fluid);
+                          const h5::FileInfo& info, FluidDistribution distribution) {
+  FluidSolver solver(fluid, distribution);
   const Grid& g = solver.grid();
   const double end = simulate.end_time, interval = simulate.output_interval;
   solver.set_track_change(fluid.steady_tolerance > 0);
@@ -38,8 +39,18 @@ FluidRunSummary run_fluid(const FluidOptions& fluid, const SimulateOptions& simu
                 " and diffusion_number ", fluid.diffusion_number, " allow now (", limit, " s); it may be unstable");
   }
 
-  FluidRunWriter writer(output, info, g, fluid.boundaries);
-  writer.write_frame(solver);
+  // Distributed, rank 0 writes; the others take part in each frame's gathers.
+  std::optional<FluidRunWriter> writer;
+  if (solver.rank() == 0) writer.emplace(output, info, g, fluid.boundaries);
+  auto write_frame = [&] {
+    if (writer) writer->write_frame(solver);
+    else FluidRunWriter::take_part(solver);
+  };
+  int frames = 1;
+  write_frame();
+  if (solver.distributed())
+    log::info("fluid: decomposed over ", solver.ranks(), " MPI ranks in z-slabs (rank 0: cell planes ",
+              solver.plane_begin(), " to ", solver.plane_end() - 1, ")");
   FluidRunSummary summary;
   Progress progress("fluid, simulated time", 1000, "‰");
   Timer timer;
@@ -61,13 +72,17 @@ FluidRunSummary run_fluid(const FluidOptions& fluid, const SimulateOptions& simu
     const StepInfo s = solver.step(dt);
     summary.change_rate = s.change_rate;
     if (at_frame) {
-      writer.write_frame(solver);
+      write_frame();
+      ++frames;
       ++frame;
     }
     if (fluid.steady_tolerance > 0 && s.change_rate >= 0 && s.change_rate < fluid.steady_tolerance &&
         solver.step_count() > 10) {
       summary.steady = true;
-      if (!at_frame) writer.write_frame(solver);
+      if (!at_frame) {
+        write_frame();
+        ++frames;
+      }
       log::info("fluid: steady at t = ", solver.time(), " s (max|∂u/∂t| = ", s.change_rate, " m/s² < ",
                 fluid.steady_tolerance, ")");
       break;
@@ -81,8 +96,8 @@ FluidRunSummary run_fluid(const FluidOptions& fluid, const SimulateOptions& simu
   summary.max_divergence = solver.max_divergence();
   summary.cell_updates_per_second =
       summary.wall_seconds > 0 ? static_cast<double>(g.cell_count()) * summary.steps / summary.wall_seconds : 0.0;
-  summary.frames = writer.frames();
-  writer.commit();
+  summary.frames = frames;
+  if (writer) writer->commit();
   double umax = solver.max_velocity();
   const double h = std::min({g.spacing(0), g.spacing(1), g.spacing(2)});
   log::info("fluid: ", summary.steps, " steps to t = ", summary.end_time, " s in ", format_duration(summary.wall_seconds),

@@ -1,12 +1,14 @@
 // The projection solver of solver.hpp: momentum kernels, boundary ghosts, RK3 stages, projection.
 #include "idem/cfd/solver.hpp"
 
+#include <mpi.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "idem/cfd/poisson_mpi.hpp"
 #include "idem/core/error.hpp"
 #include "idem/core/strings.hpp"
 #include "idem/io/h5.hpp"
@@ -263,9 +265,36 @@ void serial_box(const std::array<int, 3>& lo, const std::array<int, 3>& hi, F f)
 
 }  // namespace
 
-FluidSolver::FluidSolver(const FluidOptions& options) : options_(options), grid_(options.grid) {
+FluidSolver::FluidSolver(const FluidOptions& options, FluidDistribution distribution)
+    : options_(options), grid_(options.grid) {
   options_.check();
   n_ = grid_.cells;
+  kb_ = 0;
+  ke_ = n_[2];
+  if (distribution == FluidDistribution::kSlabs) {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) throw std::logic_error("cfd::FluidSolver: kSlabs without MPI initialised");
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks_);
+  }
+  if (ranks_ > 1) {
+    if (options_.pressure_solver != "fft")
+      throw ConfigError(cat("scene.fluid.pressure_solver: ", options_.pressure_solver, " has no distributed form; over ",
+                            ranks_, " MPI ranks the fluid uses fft (the z-slab FFT + tridiagonal solver)"));
+    if (options_.periodic(2))
+      throw ConfigError(cat("scene.fluid.boundaries: a periodic z cannot be split into slabs over ", ranks_,
+                            " MPI ranks (the distributed Poisson solver solves along z directly); use one rank"));
+    mpi_poisson_ = std::make_unique<MpiFftPoisson>(grid_, poisson_axes(options_.boundaries), options_.fft_planner);
+    kb_ = mpi_poisson_->z0();
+    ke_ = kb_ + mpi_poisson_->nz_local();
+    int planes = ke_ - kb_;
+    MPI_Allreduce(MPI_IN_PLACE, &planes, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (planes < 2)
+      throw ConfigError(cat("scene.fluid.cells: ", n_[2], " cell planes along z are too few for ", ranks_,
+                            " MPI ranks (each rank's z-slab needs at least 2 planes; the split gives one ", planes,
+                            "): use fewer ranks or more cells"));
+  }
   for (int a = 0; a < 3; ++a) {
     h_[a] = grid_.spacing(a);
     ih_[a] = 1.0 / h_[a];
@@ -282,11 +311,11 @@ FluidSolver::FluidSolver(const FluidOptions& options) : options_(options), grid_
     if (b.type == BoundaryType::kWall)
       for (int c = 0; c < 3; ++c) wall_speed_[c] = std::max(wall_speed_[c], std::fabs(b.velocity[c]));
   for (int c = 0; c < 3; ++c) {
-    u_[c] = Field(n_);
-    u_next_[c] = Field(n_);
-    r_prev_[c] = Field(n_);
+    u_[c] = Field(n_, kb_, ke_);
+    u_next_[c] = Field(n_, kb_, ke_);
+    r_prev_[c] = Field(n_, kb_, ke_);
   }
-  p_ = Field(n_);
+  p_ = Field(n_, kb_, ke_);
   {
     // auto: implicit diffusion when the explicit viscous limit would set the step at the start
     // (the advective one from the wall speeds and the initial velocity).
@@ -301,8 +330,9 @@ FluidSolver::FluidSolver(const FluidOptions& options) : options_(options), grid_
     implicit_ = options_.viscous_scheme == "implicit" || (options_.viscous_scheme == "auto" && dt_visc < dt_adv);
   }
   if (implicit_) build_viscous_lines();
-  poisson_ = PoissonSolver::create(options_.pressure_solver, grid_, poisson_axes(options_.boundaries),
-                                   options_.fft_planner, options_.cg_tolerance);
+  if (!mpi_poisson_)
+    poisson_ = PoissonSolver::create(options_.pressure_solver, grid_, poisson_axes(options_.boundaries),
+                                     options_.fft_planner, options_.cg_tolerance);
   const auto u0 = options_.initial_velocity;
   set_velocity([&](const std::array<double, 3>&) { return u0; });
 }
@@ -323,20 +353,27 @@ void FluidSolver::apply_face_bcs() {
     const BoundaryCondition& blo = options_.boundaries[face_index(c, 0)];
     const BoundaryCondition& bhi = options_.boundaries[face_index(c, 1)];
     const std::ptrdiff_t top = static_cast<std::ptrdiff_t>(n_[c]) * s;  // face n_c from face 0
+    // Along z the two faces are the end ranks'; across it, each rank's planes.
+    const bool do_lo = c != 2 || low_end(), do_hi = c != 2 || high_end();
+    if (c != 2) clip(lo, hi);
     serial_box(lo, hi, [&](int i, int j, int k) {
-      const std::ptrdiff_t m = u.index(i, j, k);  // face 0 along c
+      const std::ptrdiff_t m = u.index(i, j, k);  // face 0 along c (an index only, off this rank's window)
       if (blo.type == BoundaryType::kPeriodic) {
         u[m + top] = u[m];
         return;
       }
-      if (blo.type == BoundaryType::kOutlet)
-        u[m] = n_[c] > 1 ? u[m + s] : u[m];
-      else
-        u[m] = blo.type == BoundaryType::kWall ? blo.velocity[c] : 0.0;
-      if (bhi.type == BoundaryType::kOutlet)
-        u[m + top] = n_[c] > 1 ? u[m + top - s] : u[m + top];
-      else
-        u[m + top] = bhi.type == BoundaryType::kWall ? bhi.velocity[c] : 0.0;
+      if (do_lo) {
+        if (blo.type == BoundaryType::kOutlet)
+          u[m] = n_[c] > 1 ? u[m + s] : u[m];
+        else
+          u[m] = blo.type == BoundaryType::kWall ? blo.velocity[c] : 0.0;
+      }
+      if (do_hi) {
+        if (bhi.type == BoundaryType::kOutlet)
+          u[m + top] = n_[c] > 1 ? u[m + top - s] : u[m + top];
+        else
+          u[m + top] = bhi.type == BoundaryType::kWall ? bhi.velocity[c] : 0.0;
+      }
     });
   }
 }
@@ -349,6 +386,7 @@ void FluidSolver::fill_ghosts() {
     if (periodic_[c] && active_[c]) {
       std::array<int, 3> lo{0, 0, 0}, hi = n_;
       hi[c] = 1;
+      if (c != 2) clip(lo, hi);
       const std::ptrdiff_t s = u.stride(c), top = static_cast<std::ptrdiff_t>(n_[c]) * s;
       serial_box(lo, hi, [&](int i, int j, int k) {
         const std::ptrdiff_t m = u.index(i, j, k);
@@ -368,6 +406,8 @@ void FluidSolver::fill_ghosts() {
       const BoundaryCondition& blo = options_.boundaries[face_index(a, 0)];
       const BoundaryCondition& bhi = options_.boundaries[face_index(a, 1)];
       const bool two = n_[a] >= 2;
+      const bool do_lo = a != 2 || low_end(), do_hi = a != 2 || high_end();
+      if (a != 2) clip(lo, hi);
       serial_box(lo, hi, [&](int i, int j, int k) {
         const std::ptrdiff_t m = u.index(i, j, k);  // first cell along a
         const std::ptrdiff_t e = m + last;          // last cell along a
@@ -376,17 +416,22 @@ void FluidSolver::fill_ghosts() {
           u[e + s] = u[m];
           return;
         }
-        if (blo.type == BoundaryType::kWall)
-          u[m - s] = two ? (8.0 * blo.velocity[c] - 6.0 * u[m] + u[m + s]) / 3.0 : 2.0 * blo.velocity[c] - u[m];
-        else
-          u[m - s] = u[m];
-        if (bhi.type == BoundaryType::kWall)
-          u[e + s] = two ? (8.0 * bhi.velocity[c] - 6.0 * u[e] + u[e - s]) / 3.0 : 2.0 * bhi.velocity[c] - u[e];
-        else
-          u[e + s] = u[e];
+        if (do_lo) {
+          if (blo.type == BoundaryType::kWall)
+            u[m - s] = two ? (8.0 * blo.velocity[c] - 6.0 * u[m] + u[m + s]) / 3.0 : 2.0 * blo.velocity[c] - u[m];
+          else
+            u[m - s] = u[m];
+        }
+        if (do_hi) {
+          if (bhi.type == BoundaryType::kWall)
+            u[e + s] = two ? (8.0 * bhi.velocity[c] - 6.0 * u[e] + u[e - s]) / 3.0 : 2.0 * bhi.velocity[c] - u[e];
+          else
+            u[e + s] = u[e];
+        }
       });
     }
   }
+  halo_velocity();
 }
 
 void FluidSolver::fill_pressure_ghosts() {
@@ -397,6 +442,8 @@ void FluidSolver::fill_pressure_ghosts() {
     const std::ptrdiff_t s = p_.stride(a), last = static_cast<std::ptrdiff_t>(n_[a] - 1) * s;
     const BoundaryType tlo = options_.boundaries[face_index(a, 0)].type;
     const BoundaryType thi = options_.boundaries[face_index(a, 1)].type;
+    const bool do_lo = a != 2 || low_end(), do_hi = a != 2 || high_end();
+    if (a != 2) clip(lo, hi);
     serial_box(lo, hi, [&](int i, int j, int k) {
       const std::ptrdiff_t m = p_.index(i, j, k), e = m + last;
       if (tlo == BoundaryType::kPeriodic) {
@@ -404,10 +451,11 @@ void FluidSolver::fill_pressure_ghosts() {
         p_[e + s] = p_[m];
         return;
       }
-      p_[m - s] = tlo == BoundaryType::kOutlet ? -p_[m] : p_[m];
-      p_[e + s] = thi == BoundaryType::kOutlet ? -p_[e] : p_[e];
+      if (do_lo) p_[m - s] = tlo == BoundaryType::kOutlet ? -p_[m] : p_[m];
+      if (do_hi) p_[e + s] = thi == BoundaryType::kOutlet ? -p_[e] : p_[e];
     });
   }
+  halo(p_);
 }
 
 // ---------------------------------------------------------------------------------- stages
@@ -435,6 +483,7 @@ void FluidSolver::predict(int stage, double dt) {
     // Faces updated by the momentum equation: all but wall and outlet faces along c.
     std::array<int, 3> lo{0, 0, 0}, hi = n_;
     if (!periodic_[c]) lo[c] = 1;
+    clip(lo, hi);
     if (hi[0] <= lo[0] || hi[1] <= lo[1] || hi[2] <= lo[2]) continue;
     // At stage 0, ζ = 0 multiplies r_prev_, which is always finite (zero at first; a step
     // that makes it non-finite ends the run), so it needs no clearing.
@@ -516,11 +565,18 @@ void FluidSolver::solve_viscous(int c, double beta) {
   Field& d = u_next_[c];
   std::array<int, 3> lo{0, 0, 0}, hi = n_;
   if (!periodic_[c]) lo[c] = 1;
+  const std::array<int, 3> whole_lo = lo, whole_hi = hi;  // the lines along z start at whole_lo[2]
+  clip(lo, hi);
   for (int a = 0; a < 3; ++a) {
     if (!active_[a] || line_rows_[c][a].empty()) continue;
     const LineFactors f = factor_line(line_rows_[c][a], periodic_[a], beta);
     const std::ptrdiff_t s = d.stride(a);
-    if (a == 0) {
+    if (a == 2 && distributed()) {
+      std::array<int, 3> zlo = lo, zhi = hi;
+      zlo[2] = whole_lo[2];
+      zhi[2] = whole_hi[2];
+      solve_z_lines(&f, d, zlo, zhi);
+    } else if (a == 0) {
       // Lines along x, in blocks of up to 16 (solve_line_block).
       std::vector<std::ptrdiff_t> offsets;
       for (int k = lo[2]; k < hi[2]; ++k)
@@ -546,26 +602,27 @@ void FluidSolver::solve_viscous(int c, double beta) {
 void FluidSolver::project_with(double tau) {
   umax_valid_ = false;
   const int nx = n_[0], ny = n_[1];
-  double* b = poisson_->rhs();
+  double* b = poisson_rhs();
   const double inv_tau = 1.0 / tau;
+  halo(u_[2]);  // the divergence of this rank's last plane needs the face above it
   // ∇·u*/τ into the solver's buffer, row by row (x fastest in both layouts).
   const double* uc[3] = {u_[0].data(), u_[1].data(), u_[2].data()};
   const std::ptrdiff_t sc[3] = {u_[0].stride(0), u_[1].stride(1), u_[2].stride(2)};
   const double w[3] = {active_[0] ? ih_[0] * inv_tau : 0.0, active_[1] ? ih_[1] * inv_tau : 0.0,
                        active_[2] ? ih_[2] * inv_tau : 0.0};
-  tbb::parallel_for(0, n_[2], [&](int k) {
+  tbb::parallel_for(kb_, ke_, [&](int k) {
     for (int j = 0; j < ny; ++j) {
       const std::ptrdiff_t m0 = p_.index(0, j, k);
-      double* out = b + (static_cast<std::size_t>(k) * ny + j) * nx;
+      double* out = b + (static_cast<std::size_t>(k - kb_) * ny + j) * nx;
       const double *ux = uc[0] + m0, *uy = uc[1] + m0, *uz = uc[2] + m0;
       for (int i = 0; i < nx; ++i)
         out[i] = (ux[i + sc[0]] - ux[i]) * w[0] + (uy[i + sc[1]] - uy[i]) * w[1] + (uz[i + sc[2]] - uz[i]) * w[2];
     }
   });
-  poisson_->solve();
-  tbb::parallel_for(0, n_[2], [&](int k) {
+  poisson_solve();
+  tbb::parallel_for(kb_, ke_, [&](int k) {
     for (int j = 0; j < ny; ++j)
-      std::copy_n(b + (static_cast<std::size_t>(k) * ny + j) * nx, nx, p_.data() + p_.index(0, j, k));
+      std::copy_n(b + (static_cast<std::size_t>(k - kb_) * ny + j) * nx, nx, p_.data() + p_.index(0, j, k));
   });
   fill_pressure_ghosts();
   // u = u* − τ ∇φ on every face the momentum equation or an outlet owns.
@@ -579,6 +636,7 @@ void FluidSolver::project_with(double tau) {
     const bool out_hi = options_.boundaries[face_index(c, 1)].type == BoundaryType::kOutlet;
     if (!periodic_[c] && !out_lo) lo[c] = 1;
     if (out_hi) hi[c] = n_[c] + 1;
+    clip(lo, hi);
     if (hi[0] <= lo[0] || hi[1] <= lo[1] || hi[2] <= lo[2]) continue;
     double* ud = u.data();
     const double* pd = p_.data();
@@ -594,6 +652,7 @@ void FluidSolver::project_with(double tau) {
     if (periodic_[c]) {
       std::array<int, 3> plo{0, 0, 0}, phi = n_;
       phi[c] = 1;
+      clip(plo, phi);  // (c is never z when distributed)
       const std::ptrdiff_t top = static_cast<std::ptrdiff_t>(n_[c]) * s;
       serial_box(plo, phi, [&](int i, int j, int k) {
         const std::ptrdiff_t m = u.index(i, j, k);
@@ -605,9 +664,10 @@ void FluidSolver::project_with(double tau) {
 
 void FluidSolver::set_velocity(const std::function<std::array<double, 3>(const std::array<double, 3>&)>& velocity) {
   for (int c = 0; c < 3; ++c) {
-    std::array<int, 3> hi = n_;
+    std::array<int, 3> lo{0, 0, 0}, hi = n_;
     hi[c] = n_[c] + 1;
-    serial_box({0, 0, 0}, hi, [&](int i, int j, int k) {
+    clip(lo, hi);
+    serial_box(lo, hi, [&](int i, int j, int k) {
       u_[c](i, j, k) = velocity(grid_.face_centre(c, i, j, k))[c];
     });
   }
@@ -633,10 +693,11 @@ std::array<double, 3> FluidSolver::max_abs_velocity() const {
   for (int c = 0; c < 3; ++c) {
     if (zero_component_[c]) continue;  // identically zero
     const Field& u = u_[c];
-    std::array<int, 3> hi = n_;
+    std::array<int, 3> lo{0, 0, 0}, hi = n_;
     hi[c] = n_[c] + 1;
+    clip(lo, hi);
     std::vector<double> plane(hi[2], 0.0);
-    tbb::parallel_for(0, hi[2], [&](int k) {
+    tbb::parallel_for(lo[2], hi[2], [&](int k) {
       double m = 0, sum = 0;  // a NaN or inf anywhere makes the sum non-finite
       for (int j = 0; j < hi[1]; ++j) {
         const double* row = u.data() + u.index(0, j, k);
@@ -648,10 +709,12 @@ std::array<double, 3> FluidSolver::max_abs_velocity() const {
       }
       plane[k] = std::isfinite(sum) ? m : std::numeric_limits<double>::quiet_NaN();
     });
-    double m = wall_speed_[c];
+    double m = 0;
     for (double v : plane) m = nan_max(m, v);
     out[c] = m;
   }
+  reduce_max(out.data(), 3);  // every component, zero ones too: the ranks agree on which they are
+  for (int c = 0; c < 3; ++c) out[c] = nan_max(wall_speed_[c], out[c]);
   umax_ = out;
   umax_valid_ = true;
   return out;
@@ -759,12 +822,13 @@ StepInfo FluidSolver::step(double dt) {
   if (track_change_) {
     double change = 0;
     for (int c = 0; c < 3; ++c) {
-      std::array<int, 3> hi = n_;
+      std::array<int, 3> lo{0, 0, 0}, hi = n_;
       hi[c] = n_[c] + 1;
+      clip(lo, hi);
       std::vector<double> plane(hi[2], 0.0);
       const Field& a = u_[c];
       const Field& b = u_old_[c];
-      tbb::parallel_for(0, hi[2], [&](int k) {
+      tbb::parallel_for(lo[2], hi[2], [&](int k) {
         double m = 0;
         for (int j = 0; j < hi[1]; ++j)
           for (int i = 0; i < hi[0]; ++i) {
@@ -775,6 +839,7 @@ StepInfo FluidSolver::step(double dt) {
       });
       for (double v : plane) change = nan_max(change, v);
     }
+    reduce_max(&change, 1);
     info.change_rate = change / dt;
   }
   return info;
@@ -784,7 +849,7 @@ StepInfo FluidSolver::step(double dt) {
 
 double FluidSolver::max_divergence() const {
   std::vector<double> plane(n_[2], 0.0);
-  tbb::parallel_for(0, n_[2], [&](int k) {
+  tbb::parallel_for(kb_, ke_, [&](int k) {
     double mx = 0;
     for (int j = 0; j < n_[1]; ++j)
       for (int i = 0; i < n_[0]; ++i) {
@@ -797,12 +862,13 @@ double FluidSolver::max_divergence() const {
   });
   double mx = 0;
   for (double v : plane) mx = nan_max(mx, v);
+  reduce_max(&mx, 1);
   return mx;
 }
 
 double FluidSolver::kinetic_energy() const {
-  std::vector<double> plane(n_[2], 0.0);
-  tbb::parallel_for(0, n_[2], [&](int k) {
+  std::vector<double> plane(ke_ - kb_, 0.0);
+  tbb::parallel_for(kb_, ke_, [&](int k) {
     double s = 0;
     for (int j = 0; j < n_[1]; ++j)
       for (int i = 0; i < n_[0]; ++i) {
@@ -812,21 +878,20 @@ double FluidSolver::kinetic_energy() const {
           s += v * v;
         }
       }
-    plane[k] = s;
+    plane[k - kb_] = s;
   });
-  double s = 0;
-  for (double v : plane) s += v;
-  return 0.5 * options_.density * grid_.cell_volume() * s;
+  return 0.5 * options_.density * grid_.cell_volume() * ordered_sum(plane);
 }
 
 void FluidSolver::cell_velocities(std::vector<double>& out) const {
   const int nx = n_[0], ny = n_[1];
-  out.resize(grid_.cell_count() * 3);
-  parallel_box({0, 0, 0}, n_, [&](int i, int j, int k) {
+  out.resize(static_cast<std::size_t>(nx) * ny * (ke_ - kb_) * 3);
+  parallel_box({0, 0, kb_}, {n_[0], n_[1], ke_}, [&](int i, int j, int k) {
     const std::ptrdiff_t m = p_.index(i, j, k);
-    double* o = &out[((static_cast<std::size_t>(k) * ny + j) * nx + i) * 3];
+    double* o = &out[((static_cast<std::size_t>(k - kb_) * ny + j) * nx + i) * 3];
     for (int c = 0; c < 3; ++c) o[c] = 0.5 * (u_[c][m] + u_[c][m + u_[c].stride(c)]);
   });
+  gather_cells(out, 3);
 }
 
 double FluidSolver::pressure(int i, int j, int k) const {
@@ -838,10 +903,11 @@ double FluidSolver::pressure(int i, int j, int k) const {
 
 void FluidSolver::cell_pressures(std::vector<double>& out) const {
   const int nx = n_[0], ny = n_[1];
-  out.resize(grid_.cell_count());
-  parallel_box({0, 0, 0}, n_, [&](int i, int j, int k) {
-    out[(static_cast<std::size_t>(k) * ny + j) * nx + i] = pressure(i, j, k);
+  out.resize(static_cast<std::size_t>(nx) * ny * (ke_ - kb_));
+  parallel_box({0, 0, kb_}, {n_[0], n_[1], ke_}, [&](int i, int j, int k) {
+    out[(static_cast<std::size_t>(k - kb_) * ny + j) * nx + i] = pressure(i, j, k);
   });
+  gather_cells(out, 1);
 }
 
 std::array<double, 3> FluidSolver::pressure_gradient(int i, int j, int k) const {
@@ -876,6 +942,10 @@ std::array<double, 3> FluidSolver::pressure_gradient(int i, int j, int k) const 
 }
 
 std::array<double, 3> FluidSolver::viscous_force_density(int i, int j, int k) const {
+  if (distributed() && (k < kb_ || k >= ke_ || (k == ke_ - 1 && !high_end())))
+    throw std::logic_error(cat("cfd::FluidSolver::viscous_force_density: cell plane ", k, " is not one rank ", rank_,
+                               " can evaluate (its planes ", kb_, " to ", ke_ - 2,
+                               "; the last one needs two planes above it)"));
   std::array<double, 3> f{};
   const int idx[3] = {i, j, k};
   const double mu = options_.dynamic_viscosity();
@@ -918,10 +988,16 @@ std::array<double, 3> FluidSolver::force_density(int i, int j, int k) const {
   return {-g[0] + v[0], -g[1] + v[1], -g[2] + v[2]};
 }
 
-void FluidSolver::save_state(const h5::Group& g) const {
+void FluidSolver::save_state(const h5::Group* gp) const {
   static const char* names[] = {"u", "v", "w"};
-  for (int c = 0; c < 3; ++c) g.write(names[c], u_[c].data(), {u_[c].size()});
-  g.write("p", p_.data(), {p_.size()});
+  std::array<std::vector<double>, 4> whole;
+  for (int c = 0; c < 3; ++c) whole[c] = gather_field(u_[c]);
+  whole[3] = gather_field(p_);
+  if (rank_ != 0) return;
+  if (!gp) throw std::logic_error("cfd::FluidSolver::save_state: no group on rank 0");
+  const h5::Group& g = *gp;
+  for (int c = 0; c < 3; ++c) g.write(names[c], whole[c].data(), {whole[c].size()});
+  g.write("p", whole[3].data(), {whole[3].size()});
   g.set_attr("time", time_);
   g.set_attr("steps", steps_);
   g.set_attr("cells", std::vector<double>{double(n_[0]), double(n_[1]), double(n_[2])});
@@ -934,14 +1010,164 @@ void FluidSolver::restore_state(const h5::Group& g) {
   static const char* names[] = {"u", "v", "w"};
   auto load = [&](const char* name, Field& f) {
     const std::vector<double> v = g.read<double>(name);
-    if (v.size() != f.size()) throw SchemaError(cat(g.where(name), ": ", v.size(), " values, the field has ", f.size()));
-    std::copy(v.begin(), v.end(), f.data());
+    // The serial layout's planes −1 … n_z + 1; this rank keeps its window's.
+    const std::size_t plane = f.plane_size(), whole = plane * (n_[2] + 3);
+    if (v.size() != whole) throw SchemaError(cat(g.where(name), ": ", v.size(), " values, the field has ", whole));
+    std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(plane * kb_), f.size(), f.data());
   };
   for (int c = 0; c < 3; ++c) load(names[c], u_[c]);
   load("p", p_);
   time_ = g.attr_double("time");
   steps_ = static_cast<long>(g.attr_double("steps"));
   umax_valid_ = false;
+}
+
+// ------------------------------------------------------------------------------- the slabs
+
+void FluidSolver::clip(std::array<int, 3>& lo, std::array<int, 3>& hi) const {
+  if (ranks_ == 1) return;
+  lo[2] = std::max(lo[2], kb_);
+  if (!high_end()) hi[2] = std::min(hi[2], ke_);
+}
+
+void FluidSolver::halo(Field& f) const {
+  if (ranks_ == 1) return;
+  const int below = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
+  const int above = rank_ < ranks_ - 1 ? rank_ + 1 : MPI_PROC_NULL;
+  const int count = static_cast<int>(f.plane_size());
+  // My first plane to the rank below (its plane ke), its last plane into my plane kb − 1; and
+  // the mirror. The end ranks' outer ghost planes are their boundary conditions', untouched.
+  MPI_Sendrecv(f.plane(kb_), count, MPI_DOUBLE, below, 71, f.plane(ke_), count, MPI_DOUBLE, above, 71, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+  MPI_Sendrecv(f.plane(ke_ - 1), count, MPI_DOUBLE, above, 72, f.plane(kb_ - 1), count, MPI_DOUBLE, below, 72,
+               MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+}
+
+void FluidSolver::halo_velocity() {
+  for (int c = 0; c < 3; ++c)
+    if (!zero_component_[c]) halo(u_[c]);
+}
+
+void FluidSolver::reduce_max(double* v, int n) const {
+  if (ranks_ == 1) return;
+  // A NaN anywhere is the result (nan_max); MPI_MAX would drop it, so it travels as a flag.
+  std::vector<double> buf(2 * n);
+  for (int q = 0; q < n; ++q) {
+    const bool nan = v[q] != v[q];
+    buf[q] = nan ? -std::numeric_limits<double>::infinity() : v[q];
+    buf[n + q] = nan ? 1.0 : 0.0;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, buf.data(), 2 * n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  for (int q = 0; q < n; ++q) v[q] = buf[n + q] > 0 ? std::numeric_limits<double>::quiet_NaN() : buf[q];
+}
+
+double FluidSolver::ordered_sum(const std::vector<double>& planes) const {
+  const std::vector<double>* all = &planes;
+  std::vector<double> gathered;
+  if (ranks_ > 1) {
+    const int mine = static_cast<int>(planes.size());
+    std::vector<int> counts(ranks_), offsets(ranks_, 0);
+    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int r = 1; r < ranks_; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+    gathered.resize(offsets.back() + counts.back());
+    MPI_Allgatherv(planes.data(), mine, MPI_DOUBLE, gathered.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                   MPI_COMM_WORLD);
+    all = &gathered;
+  }
+  double s = 0;
+  for (double v : *all) s += v;
+  return s;
+}
+
+void FluidSolver::solve_z_lines(const void* factors, Field& d, const std::array<int, 3>& lo, const std::array<int, 3>& hi) {
+  // The serial solve_lines along z for every y row q, its rows split over the ranks: row i of a
+  // line is plane lo[2] + i. Forward sweep: the row below this rank's first comes from the rank
+  // below (into the ghost plane), the last row goes up; backward sweep: the row above this rank's
+  // last comes from above, the first goes down. Pipelined over q, so the ranks overlap.
+  const LineFactors& f = *static_cast<const LineFactors*>(factors);
+  const int n = f.n;
+  const int width = hi[0] - lo[0];
+  const int k_first = std::max(kb_, lo[2]), k_last = std::min(high_end() ? lo[2] + n : ke_, lo[2] + n);
+  const int i0 = k_first - lo[2], i1 = k_last - lo[2];  // this rank's rows [i0, i1)
+  if (width <= 0 || hi[1] <= lo[1]) return;
+  const bool has_below = rank_ > 0, has_above = rank_ < ranks_ - 1;
+  const std::ptrdiff_t s = d.stride(2);
+  auto row = [&](int q, int i) { return d.data() + d.index(lo[0], q, lo[2] + i); };
+  std::vector<MPI_Request> sent;
+  for (int q = lo[1]; q < hi[1]; ++q) {
+    if (has_below) MPI_Recv(row(q, i0 - 1), width, MPI_DOUBLE, rank_ - 1, 80 + q, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    int i = i0;
+    if (i == 0) {
+      double* r0 = row(q, 0);
+      for (int x = 0; x < width; ++x) r0[x] *= f.inv[0];
+      ++i;
+    }
+    for (; i < i1; ++i) {
+      double* r = row(q, i);
+      const double* prev = r - s;
+      const double l = f.lower[i], iv = f.inv[i];
+      for (int x = 0; x < width; ++x) r[x] = (r[x] - l * prev[x]) * iv;
+    }
+    if (has_above) {
+      sent.emplace_back();
+      MPI_Isend(row(q, i1 - 1), width, MPI_DOUBLE, rank_ + 1, 80 + q, MPI_COMM_WORLD, &sent.back());
+    }
+  }
+  MPI_Waitall(static_cast<int>(sent.size()), sent.data(), MPI_STATUSES_IGNORE);  // the rows sent are swept next
+  sent.clear();
+  for (int q = lo[1]; q < hi[1]; ++q) {
+    if (has_above) MPI_Recv(row(q, i1), width, MPI_DOUBLE, rank_ + 1, 90000 + q, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    for (int i = std::min(i1 - 1, n - 2); i >= i0; --i) {
+      double* r = row(q, i);
+      const double* next = r + s;
+      const double c = f.cp[i];
+      for (int x = 0; x < width; ++x) r[x] -= c * next[x];
+    }
+    if (has_below) {
+      sent.emplace_back();
+      MPI_Isend(row(q, i0), width, MPI_DOUBLE, rank_ - 1, 90000 + q, MPI_COMM_WORLD, &sent.back());
+    }
+  }
+  MPI_Waitall(static_cast<int>(sent.size()), sent.data(), MPI_STATUSES_IGNORE);
+}
+
+std::vector<double> FluidSolver::gather_field(const Field& f) const {
+  if (ranks_ == 1) return std::vector<double>(f.data(), f.data() + f.size());
+  // Rank r sends its planes [kb, ke), rank 0 also plane −1, the last rank also n_z and n_z + 1:
+  // together the serial layout's planes −1 … n_z + 1 in order.
+  const int first = low_end() ? kb_ - 1 : kb_, last = high_end() ? ke_ + 2 : ke_;
+  const int plane = static_cast<int>(f.plane_size());
+  const int mine = (last - first) * plane;
+  std::vector<int> counts(ranks_), offsets(ranks_, 0);
+  MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<double> out;
+  if (rank_ == 0) {
+    for (int r = 1; r < ranks_; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+    out.resize(static_cast<std::size_t>(plane) * (n_[2] + 3));
+  }
+  MPI_Gatherv(f.plane(first), mine, MPI_DOUBLE, out.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  return out;
+}
+
+void FluidSolver::gather_cells(std::vector<double>& local, std::size_t per_cell) const {
+  if (ranks_ == 1) return;
+  const int mine = static_cast<int>(local.size());
+  std::vector<int> counts(ranks_), offsets(ranks_, 0);
+  MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<double> out;
+  if (rank_ == 0) {
+    for (int r = 1; r < ranks_; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+    out.resize(grid_.cell_count() * per_cell);
+  }
+  MPI_Gatherv(local.data(), mine, MPI_DOUBLE, out.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  local.swap(out);
+}
+
+double* FluidSolver::poisson_rhs() { return mpi_poisson_ ? mpi_poisson_->rhs() : poisson_->rhs(); }
+
+void FluidSolver::poisson_solve() {
+  if (mpi_poisson_) mpi_poisson_->solve();
+  else poisson_->solve();
 }
 
 }  // namespace idem::cfd

@@ -164,29 +164,30 @@ const char* kAxis = "xyz";
 }  // namespace
 
 CoupledStep::CoupledStep(dem::System& system, const cfd::FluidOptions& fluid, const CouplingOptions& options,
-                         const dem::DemSettings& dem)
+                         const dem::DemSettings& dem, cfd::FluidDistribution distribution)
     : system_(system),
       owned_engine_(std::make_unique<dem::Engine>(system)),
       engine_(owned_engine_.get()),
       options_(options),
       fluid_options_(resolved_fluid(fluid, system, options)),
       coverage_(fluid_options_.grid, options.solid_fraction) {
-  init(dem);
+  init(dem, distribution);
 }
 
 CoupledStep::CoupledStep(dem::System& system, dem::Engine& engine, const cfd::FluidOptions& fluid,
-                         const CouplingOptions& options, const dem::DemSettings& dem)
+                         const CouplingOptions& options, const dem::DemSettings& dem,
+                         cfd::FluidDistribution distribution)
     : system_(system),
       engine_(&engine),
       options_(options),
       fluid_options_(resolved_fluid(fluid, system, options)),
       coverage_(fluid_options_.grid, options.solid_fraction) {
-  init(dem);
+  init(dem, distribution);
 }
 
 CoupledStep::~CoupledStep() = default;
 
-void CoupledStep::init(const dem::DemSettings& dem) {
+void CoupledStep::init(const dem::DemSettings& dem, cfd::FluidDistribution distribution) {
   const cfd::Grid& grid = fluid_options_.grid;
   for (int a = 0; a < 3; ++a)
     if (fluid_options_.gravity[a] != system_.gravity[a])
@@ -226,7 +227,15 @@ void CoupledStep::init(const dem::DemSettings& dem) {
   dem_dt_max_ = ts.chosen;
   force_dem_step_ = dem.force_time_step;
 
-  solver_ = std::make_unique<cfd::FluidSolver>(fluid_options_);
+  solver_ = std::make_unique<cfd::FluidSolver>(fluid_options_, distribution);
+  if (solver_->distributed()) {
+    if (options_.imposition == Imposition::kInterpolated)
+      throw ConfigError(cat("coupling.imposition: interpolated has no distributed form yet (it reads the fluid around "
+                            "each grain); over ", solver_->ranks(), " MPI ranks use threshold or blend, or one rank"));
+    if (options_.internal_inertia == CouplingOptions::InternalInertia::kFluid)
+      throw ConfigError(cat("coupling.internal_inertia: fluid has no distributed form yet (it sums the fluid on each "
+                            "grain's faces); over ", solver_->ranks(), " MPI ranks use rigid or off, or one rank"));
+  }
   // Every stage of the RK3 step imposes the grains' velocity between its prediction and its
   // projection, and the momentum each imposition gives the fluid adds to the step's exchange.
   solver_->set_velocity_constraint([this](cfd::FluidSolver& solver, double) {
@@ -511,8 +520,14 @@ std::vector<Eigen::Vector3d> vectors_of(const std::vector<std::array<double, 3>>
 }
 }  // namespace
 
-void CoupledStep::save_state(const h5::Group& g) const {
-  solver_->save_state(g.require_group("fluid"));
+void CoupledStep::save_state(const h5::Group* gp) const {
+  if (!gp) {  // another rank of a distributed fluid: its share of the gather
+    solver_->save_state(nullptr);
+    return;
+  }
+  const h5::Group& g = *gp;
+  const h5::Group fluid = g.require_group("fluid");
+  solver_->save_state(&fluid);
   g.write("last_velocity", rows_of(last_velocity_));
   g.write("last_angular_velocity", rows_of(last_angular_velocity_));
   std::vector<Eigen::Vector3d> f, t;

@@ -50,6 +50,18 @@ void complete_grid(cfd::FluidOptions& fluid, dem::System& system, const Coupling
     throw ConfigError("scene.fluid.cells: required unless coupling.cells_per_diameter sizes the grid");
 }
 
+// Under mpirun with several ranks, the grains' decomposition (dem/domain.hpp) with the run's
+// settings; none on one rank.
+std::optional<dem::Domain> make_domain(const dem::System& system, const SimulateOptions& o, io::Context& ctx) {
+  std::optional<dem::Domain> domain;
+  if (ctx.mpi().size() > 1) {
+    domain.emplace(static_cast<int>(system.grains.size()));
+    domain->rebalance_tolerance = o.dem.rebalance_tolerance;
+    for (int a = 0; a < 3; ++a) domain->cut_axes[a] = o.dem.decomposition_axes.find("xyz"[a]) != std::string::npos;
+  }
+  return domain;
+}
+
 void run_wet_tool(dem::System& system, const SimulateOptions& o, io::Context& ctx, const dem::RunMetadata& meta,
                   bool assembly) {
   WetRunSettings s;
@@ -62,8 +74,10 @@ void run_wet_tool(dem::System& system, const SimulateOptions& o, io::Context& ct
   checkpoints.path = fs::path(ctx.output()).replace_extension(".checkpoint.h5").string();
   checkpoints.config_text = ctx.config().resolved_yaml(false);
   checkpoints.restart = ctx.args().get("restart");
+  // Under mpirun with several ranks: the grains in blocks, the fluid in z-slabs (wet_run.hpp).
+  std::optional<dem::Domain> domain = make_domain(system, o, ctx);
   const WetRunSummary sum = run_wet(system, s, ctx.output(), ctx.file_info(cfd::kRunSchema, cfd::kRunSchemaVersion), meta,
-                                    checkpoints);
+                                    checkpoints, domain ? &*domain : nullptr);
   log::info("wrote ", ctx.output(), " (+ .xdmf): ", sum.dem.frames, " grain frames, ", sum.fluid_frames, " fluid frames; ",
             sum.fluid_steps, " fluid steps (", sum.mean_substeps, " DEM steps each) in ", format_duration(sum.dem.wall_seconds),
             " (coverage ", format_duration(sum.seconds_coverage), ", fluid ", format_duration(sum.seconds_fluid),
@@ -81,11 +95,8 @@ void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx, co
             system.walls.size(), " walls; time step ", runner.time_step(), " s (critical ", runner.critical_step(),
             " s), ", o.time.end_time, " s simulated");
   // Under mpirun with several ranks the grains are decomposed into blocks (dem/domain.hpp).
-  std::optional<dem::Domain> domain;
-  if (ctx.mpi().size() > 1) {
-    domain.emplace(static_cast<int>(system.grains.size()));
-    domain->rebalance_tolerance = o.dem.rebalance_tolerance;
-    for (int a = 0; a < 3; ++a) domain->cut_axes[a] = o.dem.decomposition_axes.find("xyz"[a]) != std::string::npos;
+  std::optional<dem::Domain> domain = make_domain(system, o, ctx);
+  if (domain) {
     runner.set_domain(&*domain);
     log::info("decomposed over ", domain->size(), " MPI ranks in blocks (bisection cuts ", domain->describe_cuts(),
               "; re-cut when a rank's work exceeds ", 100 * (1 + domain->rebalance_tolerance), " % of the mean)");
@@ -109,14 +120,6 @@ void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx, co
             " grain-steps/s); deepest overlap ", sum.max_overlap, " m");
 }
 
-// Runs with a fluid are not decomposed yet: under several ranks rank 0 runs them alone.
-bool wet_on_root(io::Context& ctx) {
-  if (ctx.mpi().size() > 1)
-    log::warn("runs with a fluid are not decomposed over MPI ranks yet: rank 0 runs this one alone, the other ",
-              ctx.mpi().size() - 1, " rank(s) idle (use one rank per run, e.g. the sweep tool)");
-  return ctx.mpi().rank() == 0;
-}
-
 }  // namespace
 
 void run_simulate(const SimulateOptions& o, io::Context& ctx) {
@@ -137,7 +140,6 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
     meta.mean_roundness = assembly.mean_roundness;
     meta.source = in;
     if (o.wet) {
-      if (!wet_on_root(ctx)) return;
       run_wet_tool(system, o, ctx, meta, true);
     } else {
       run_dry(system, o, ctx, meta);
@@ -145,7 +147,6 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
     return;
   }
   if (o.scene.has_grains() && o.wet) {
-    if (!wet_on_root(ctx)) return;
     dem::System system = o.scene.build();
     dem::RunMetadata meta;
     meta.source = in;
@@ -153,11 +154,12 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
     return;
   }
   if (o.wet) {
-    if (!wet_on_root(ctx)) return;
     if (!o.fluid.has_box || !o.fluid.has_cells)
       throw ConfigError(cat("scene.fluid.", o.fluid.has_box ? "cells" : "box",
                             ": required for a fluid without grains (coupling.cells_per_diameter needs grains to scale by)"));
-    cfd::run_fluid(o.fluid, o.time, ctx.output(), ctx.file_info(cfd::kRunSchema, cfd::kRunSchemaVersion));
+    // Under several ranks the fluid splits into z-slabs (cfd/solver.hpp).
+    cfd::run_fluid(o.fluid, o.time, ctx.output(), ctx.file_info(cfd::kRunSchema, cfd::kRunSchemaVersion),
+                   ctx.mpi().size() > 1 ? cfd::FluidDistribution::kSlabs : cfd::FluidDistribution::kSerial);
     return;
   }
   if (!o.scene.has_grains())

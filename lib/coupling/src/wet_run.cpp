@@ -6,11 +6,13 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "idem/cfd/output.hpp"
 #include "idem/core/error.hpp"
 #include "idem/core/log.hpp"
 #include "idem/core/strings.hpp"
+#include "idem/dem/domain.hpp"
 #include "idem/io/h5md.hpp"
 
 namespace idem::coupling {
@@ -61,12 +63,15 @@ void tank_box(cfd::FluidOptions& fluid, dem::System& system, const CouplingOptio
 }
 
 WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::string& output, const h5::FileInfo& info,
-                      dem::RunMetadata meta, const WetCheckpoints& checkpoints) {
+                      dem::RunMetadata meta, const WetCheckpoints& checkpoints, dem::Domain* domain) {
   if (s.dem.checkpoint_interval > 0 && checkpoints.path.empty())
     throw std::logic_error("coupling::run_wet: checkpoint_interval without a checkpoint path");
   meta.condition = "wet";
   dem::Runner runner(system, s.time, s.dem);
-  CoupledStep coupled(system, runner.engine(), s.fluid, s.coupling, s.dem);
+  if (domain) runner.set_domain(domain);
+  CoupledStep coupled(system, runner.engine(), s.fluid, s.coupling, s.dem,
+                      domain ? cfd::FluidDistribution::kSlabs : cfd::FluidDistribution::kSerial);
+  const bool root = !domain || domain->root();
   const cfd::FluidOptions& fluid = coupled.fluid_options();
   const cfd::Grid& grid = fluid.grid;
   const double dt = runner.time_step();
@@ -85,11 +90,25 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
             s.coupling.dem_substeps ? cat(*s.coupling.dem_substeps, " per fluid step") : std::string("fluid step automatic"),
             "; ", s.time.end_time, " s simulated");
 
-  io::H5mdWriter writer(output, info, system.grains.size());
-  cfd::FluidRunWriter fields(writer.file(), output, grid);
-  double next_field = 0;
+  if (domain)
+    log::info("decomposed over ", domain->size(), " MPI ranks: the grains in blocks (bisection cuts ",
+              domain->describe_cuts(), "), the fluid in z-slabs (rank 0: cell planes ", coupled.fluid().plane_begin(),
+              " to ", coupled.fluid().plane_end() - 1, ")");
+  // Rank 0 writes; decomposed, the other ranks take part in each frame's gathers.
+  std::optional<io::H5mdWriter> writer;
+  std::optional<cfd::FluidRunWriter> fields;
+  if (root) {
+    writer.emplace(output, info, system.grains.size());
+    fields.emplace(writer->file(), output, grid);
+  }
+  double next_field = 0, last_field_time = -1;
+  int field_frames = 0;
   auto field_frame = [&] {
-    fields.write_frame(coupled.fluid(), &coupled.current_solid_fractions());
+    const std::vector<double>& solid = coupled.current_solid_fractions();
+    if (fields) fields->write_frame(coupled.fluid(), &solid);
+    else cfd::FluidRunWriter::take_part(coupled.fluid());
+    ++field_frames;
+    last_field_time = coupled.time();
     next_field = (std::floor(coupled.time() / field_interval + 1e-9) + 1) * field_interval;
   };
 
@@ -97,7 +116,8 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
   std::int64_t substeps_total = 0;
   auto before_step = [&](dem::Engine& engine) {
     if (engine.step_count < next_fluid) return;
-    if (engine.step_count == 0 && fields.frames() == 0) field_frame();
+    if (domain) domain->gather_all(system);  // every grain's state now, on every rank
+    if (engine.step_count == 0 && field_frames == 0) field_frame();
     std::int64_t k = 1;
     if (s.coupling.dem_substeps) {
       k = *s.coupling.dem_substeps;
@@ -117,9 +137,16 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
     if (coupled.time() >= next_field - 1e-12 * field_interval) field_frame();
   };
   // Checkpoints: the loop's state beside the coupled step's and the frames so far.
-  runner.save_extra = [&](const h5::Group& g) {
+  runner.save_extra = [&](const h5::Group* gp) {
+    if (!gp) {  // a rank other than 0: its share of the fluid's gather
+      coupled.save_state(nullptr);
+      return;
+    }
+    const h5::Group& g = *gp;
     coupled.save_state(g.require_group("step"));
-    fields.save_frames(g.require_group("fluid_frames"));
+    fields->save_frames(g.require_group("fluid_frames"));
+    g.set_attr("field_frames", static_cast<long>(field_frames));
+    g.set_attr("last_field_time", last_field_time);
     g.set_attr("next_fluid", static_cast<long>(next_fluid));
     g.set_attr("substeps_total", static_cast<long>(substeps_total));
     g.set_attr("fluid_steps", sum.fluid_steps);
@@ -129,7 +156,14 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
   };
   runner.restore_extra = [&](const h5::Group& g) {
     coupled.restore_state(g.group("step"));
-    fields.restore_frames(g.group("fluid_frames"));
+    if (fields) fields->restore_frames(g.group("fluid_frames"));
+    if (g.has_attr("field_frames")) {
+      field_frames = static_cast<int>(g.attr_double("field_frames"));
+      last_field_time = g.attr_double("last_field_time");
+    } else {  // a checkpoint of a serial run before these attributes: its writer knows
+      field_frames = fields->frames();
+      last_field_time = fields->last_time();
+    }
     next_fluid = static_cast<std::int64_t>(g.attr_double("next_fluid"));
     substeps_total = static_cast<std::int64_t>(g.attr_double("substeps_total"));
     sum.fluid_steps = static_cast<long>(g.attr_double("fluid_steps"));
@@ -139,12 +173,14 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
   };
   if (!checkpoints.restart.empty()) runner.restore(checkpoints.restart, checkpoints.config_text);
   sum.dem = runner.run(checkpoints.path, checkpoints.config_text, before_step);
-  if (fields.last_time() < coupled.time() - 1e-12) field_frame();
-  sum.fluid_frames = fields.frames();
+  // The last fluid state, unless a frame holds it (the same decision on every rank).
+  if (coupled.time() > last_field_time + 1e-12) field_frame();
+  sum.fluid_frames = field_frames;
   sum.mean_substeps = sum.fluid_steps > 0 ? static_cast<double>(substeps_total) / sum.fluid_steps : 0.0;
+  if (!root) return sum;
 
-  runner.write_into(writer, meta);
-  h5::Group p = writer.file().root().require_group("parameters/fluid");
+  runner.write_into(*writer, meta);
+  h5::Group p = writer->file().root().require_group("parameters/fluid");
   p.set_attr("density", fluid.density);
   p.set_attr("kinematic_viscosity", fluid.kinematic_viscosity);
   p.set_attr("cells", std::vector<long>{grid.cells[0], grid.cells[1], grid.cells[2]});
@@ -160,9 +196,9 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
   p.set_attr("mean_dem_substeps", sum.mean_substeps);
   p.set_attr("description", "the fluid of this wet run (scene.fluid with coupling.cells_per_diameter applied) and its "
                             "coupled-step statistics");
-  fields.finish();
-  writer.commit();
-  fields.write_xdmf();
+  fields->finish();
+  writer->commit();
+  fields->write_xdmf();
   std::error_code ec;
   if (s.dem.checkpoint_interval > 0) std::filesystem::remove(checkpoints.path, ec);
   return sum;

@@ -315,7 +315,10 @@ RunSummary Runner::run(const std::string& checkpoint, const std::string& config_
     if (domain_) progress.count();
     else progress.advance();
     bool due = settings_.checkpoint_interval > 0 && since_checkpoint.seconds() >= 60.0 * settings_.checkpoint_interval;
-    if (domain_ && settings_.checkpoint_interval > 0) due = domain_->any(due);  // the ranks' clocks differ
+    // Decomposed, rank 0's clock decides for all: it restarts when rank 0 has written the file,
+    // whereas the others' restart when their share of the gathers is done, and a checkpoint that
+    // takes longer to write than the interval would then be due again at once.
+    if (domain_ && settings_.checkpoint_interval > 0) due = domain_->any(domain_->root() && due);
     if (due) {
       save_checkpoint(checkpoint, config_text);
       since_checkpoint.restart();
@@ -407,7 +410,10 @@ void Runner::save_checkpoint(const std::string& path, const std::string& config_
     gathered = *histories;
     domain_->gather_histories(gathered);
     histories = &gathered;
-    if (!domain_->root()) return;
+    if (!domain_->root()) {
+      if (save_extra) save_extra(nullptr);  // its gathers, matching rank 0's call below
+      return;
+    }
   }
   h5::File f = h5::File::create(path);
   f.write_info({kCheckpointSchema, "1.0", "simulate", config_text, ""});
@@ -475,7 +481,10 @@ void Runner::save_checkpoint(const std::string& path, const std::string& config_
   r.write("recording/observable_time", rec_.observable_time);
   for (size_t k = 0; k < rec_.observable_names.size(); ++k)
     r.write("recording/observable_" + rec_.observable_names[k], rec_.observable_values[k]);
-  if (save_extra) save_extra(r.require_group("coupled"));
+  if (save_extra) {
+    const h5::Group coupled = r.require_group("coupled");
+    save_extra(&coupled);
+  }
   f.commit();
   log::info("checkpoint at step ", engine_.step_count, " (t = ", engine_.time, " s): ", path);
 }

@@ -69,6 +69,18 @@ class Field {
  public:
   Field() = default;
   explicit Field(const std::array<int, 3>& cells, double value = 0.0);
+  // A z window of the field (a rank's slab, solver.hpp): the planes k_begin − 1 … k_end + 1 only,
+  // addressed by the global (i, j, k); Field(cells) is the window 0 … n_z.
+  Field(const std::array<int, 3>& cells, int k_begin, int k_end, double value = 0.0);
+
+  // The first and one-past-the-last plane of the window's interior (ghost planes k_begin − 1 and
+  // k_end, k_end + 1 are held too).
+  int k_begin() const { return k_begin_; }
+  int k_end() const { return k_end_; }
+  // The whole padded plane k (i, j from −1 to n + 1), plane_size() values; k in the window.
+  double* plane(int k) { return data_.data() + static_cast<std::ptrdiff_t>(k - k_begin_ + 1) * sz_; }
+  const double* plane(int k) const { return data_.data() + static_cast<std::ptrdiff_t>(k - k_begin_ + 1) * sz_; }
+  std::size_t plane_size() const { return static_cast<std::size_t>(sz_); }
 
   // Linear index of (i, j, k); i, j, k in [−1, n + 1].
   std::ptrdiff_t index(int i, int j, int k) const { return offset_ + i + j * sy_ + k * sz_; }
@@ -88,6 +100,7 @@ class Field {
 
  private:
   std::ptrdiff_t sy_ = 0, sz_ = 0, offset_ = 0;
+  int k_begin_ = 0, k_end_ = 0;
   std::vector<double> data_;
 };
 

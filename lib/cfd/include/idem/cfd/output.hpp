@@ -52,6 +52,9 @@ class FluidRunWriter {
   // ([k][j][i], x fastest; one per cell) gives the void fraction 1 − solid; without it every cell
   // is fluid.
   void write_frame(const FluidSolver& solver, const std::vector<double>* solid_fraction = nullptr);
+  // On the ranks other than rank 0 of a distributed solver: the collective calls write_frame makes
+  // (the gathers and reductions), in its order, without writing.
+  static void take_part(const FluidSolver& solver);
   double last_time() const { return times_.empty() ? -1.0 : times_.back(); }
   // A checkpoint's copy of the frames written so far (into group `g`, one dataset per frame and
   // field), and their re-writing into a fresh writer when the run restarts (the same values).

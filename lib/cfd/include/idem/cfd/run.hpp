@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "idem/cfd/options.hpp"
+#include "idem/cfd/solver.hpp"
 #include "idem/io/h5.hpp"
 
 namespace idem::io {
@@ -26,8 +27,10 @@ struct FluidRunSummary {
   double cell_updates_per_second = 0;  // cells × steps / wall time
 };
 
-// Runs the fluid and writes `output` (+ .xdmf). `info` gives the root attributes.
+// Runs the fluid and writes `output` (+ .xdmf). `info` gives the root attributes. kSlabs: over
+// the MPI ranks in z-slabs (solver.hpp), collective; rank 0 writes the file, bit for bit the
+// serial run's.
 FluidRunSummary run_fluid(const FluidOptions& fluid, const SimulateOptions& simulate, const std::string& output,
-                          const h5::FileInfo& info);
+                          const h5::FileInfo& info, FluidDistribution distribution = FluidDistribution::kSerial);
 
 }  // namespace idem::cfd

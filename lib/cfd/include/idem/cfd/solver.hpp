@@ -44,6 +44,27 @@
 // Threads: every loop is a TBB parallel loop whose iterations write disjoint cells; sums are
 // formed per plane and added in plane order; FFTW plans are deterministic (FFTW_ESTIMATE).
 // Results are bit-identical from run to run for a given thread count.
+//
+// MPI (FluidDistribution::kSlabs, issue 8): the cells split into z-slabs, rank r holding the cell
+// planes [plane_begin(), plane_end()) that the distributed Poisson solver gives it
+// (poisson_mpi.hpp), with one ghost plane on each side (Field's z window). A rank owns the faces
+// of its planes along x and y, and the z faces [plane_begin(), plane_end()) (the last rank also
+// face n_z); it updates only what it owns, and every field's ghost planes are exchanged with the
+// neighbours after each update that a stencil reads across the cut (the halo: whole padded
+// planes, MPI_Sendrecv). The z boundary conditions are the end ranks'. Every operation is the
+// serial one on the same operands:
+//   - the Crank–Nicolson line solves along z run the serial Thomas recurrences across the ranks,
+//     pipelined over the y rows (the forward sweep passes each row's last value up, the backward
+//     sweep its first value down);
+//   - the projection's Poisson solve is MpiFftPoisson, bit for bit the serial "fft" solver;
+//   - maxima are reduced (exact in any order); sums are formed per plane and the plane sums
+//     gathered and added in plane order;
+// so the velocity and pressure are the serial ones bit for bit at any rank count (cli.fluid_mpi).
+// Every rank must make the same calls in the same order (the time step, the diagnostics, the
+// output and the checkpoints are collective); pressure(), pressure_gradient() and the other
+// per-cell queries, and writes through velocity(), are for the rank's own planes (one plane
+// beyond them may be read). A periodic z is not supported (the Poisson solver's limit), and
+// each rank needs at least two planes.
 #pragma once
 
 #include <array>
@@ -67,11 +88,20 @@ struct StepInfo {
   double change_rate = -1;      // m/s², max|u(t+Δt) − u(t)|/Δt when tracked, else −1
 };
 
+// How the solver spreads over processes (the header's MPI paragraph).
+enum class FluidDistribution {
+  kSerial,  // the whole grid in this process
+  kSlabs,   // z-slabs over MPI_COMM_WORLD (MPI initialised); one rank is kSerial
+};
+
+class MpiFftPoisson;
+
 class FluidSolver {
  public:
   // Checks `options` (ConfigError), plans the pressure solver, and sets and projects the
-  // initial velocity.
-  explicit FluidSolver(const FluidOptions& options);
+  // initial velocity. kSlabs: collective; ConfigError for a periodic z, a pressure solver other
+  // than "fft", or fewer than two cell planes on some rank.
+  explicit FluidSolver(const FluidOptions& options, FluidDistribution distribution = FluidDistribution::kSerial);
   ~FluidSolver();
   FluidSolver(const FluidSolver&) = delete;
   FluidSolver& operator=(const FluidSolver&) = delete;
@@ -82,11 +112,20 @@ class FluidSolver {
   const Grid& grid() const { return grid_; }
   double time() const { return time_; }          // s
   long step_count() const { return steps_; }
+  // Decomposed over more than one rank; this rank's cell planes [plane_begin, plane_end).
+  bool distributed() const { return ranks_ > 1; }
+  int plane_begin() const { return kb_; }
+  int plane_end() const { return ke_; }
+  int rank() const { return rank_; }
+  int ranks() const { return ranks_; }
 
   // A checkpoint's share of the solver: the velocity components and the pressure with their
   // ghost layers, the time and the step count, into / from group `g` (a restored solver continues
   // to the same bits; the grid and options must be the ones it was saved with: SchemaError).
-  void save_state(const h5::Group& g) const;
+  // Distributed: collective; rank 0 gathers the whole fields and writes them into *g (the serial
+  // solver's datasets), the other ranks pass nullptr; restore_state reads them on every rank.
+  void save_state(const h5::Group& g) const { save_state(&g); }
+  void save_state(const h5::Group* g) const;
   void restore_state(const h5::Group& g);
 
   // The largest time step (s) the options' cfl and diffusion_number allow now.
@@ -140,6 +179,7 @@ class FluidSolver {
   double kinetic_energy() const;     // J, ½ ρ Σ |u|² V over cells (cell-centred velocity)
   double max_velocity() const;       // m/s, largest |u_a| on any face
   // Velocity interpolated to cell centres, [z][y][x][3] (m/s); pressure [z][y][x] (Pa).
+  // Distributed: collective; rank 0 receives the whole grid, the other ranks an empty vector.
   void cell_velocities(std::vector<double>& out) const;
   void cell_pressures(std::vector<double>& out) const;
 
@@ -154,6 +194,29 @@ class FluidSolver {
   std::array<double, 3> max_abs_velocity() const;
   void update_zero_components();
   [[noreturn]] void fail_unstable(const std::string& what, double dt, double umax) const;
+  // ---- the slabs (no-ops on one rank)
+  // Restricts a box's z range to this rank's share: planes from plane_begin(), up to
+  // plane_end() except on the last rank, which keeps what lies beyond (face n_z, ghosts).
+  void clip(std::array<int, 3>& lo, std::array<int, 3>& hi) const;
+  bool low_end() const { return kb_ == 0; }
+  bool high_end() const { return ke_ == n_[2]; }
+  // Exchanges the ghost planes plane_begin() − 1 and plane_end() with the neighbours.
+  void halo(Field& f) const;
+  void halo_velocity();
+  // The NaN-propagating maximum of v[0 … n) over the ranks, in place.
+  void reduce_max(double* v, int n) const;
+  // Σ of the per-plane values of this rank's planes (plane_begin() … in order), added over all
+  // planes in plane order: the serial sum.
+  double ordered_sum(const std::vector<double>& planes) const;
+  // The Thomas sweeps of solve_viscous along z across the ranks.
+  void solve_z_lines(const void* factors, Field& d, const std::array<int, 3>& lo, const std::array<int, 3>& hi);
+  // The field's planes in the serial padded layout on rank 0 (empty elsewhere); collective.
+  std::vector<double> gather_field(const Field& f) const;
+  // The cell-centred [z][y][x] values (`per_cell` doubles each) of this rank's planes, gathered
+  // in plane order on rank 0; collective.
+  void gather_cells(std::vector<double>& local, std::size_t per_cell) const;
+  double* poisson_rhs();
+  void poisson_solve();
 
   FluidOptions options_;
   Grid grid_;
@@ -165,6 +228,8 @@ class FluidSolver {
   std::array<Field, 3> u_, u_next_, r_prev_, u_old_;
   Field p_;
   std::unique_ptr<PoissonSolver> poisson_;
+  std::unique_ptr<MpiFftPoisson> mpi_poisson_;
+  int kb_ = 0, ke_ = 0, rank_ = 0, ranks_ = 1;
   VelocityConstraint constraint_;
   double time_ = 0;
   long steps_ = 0;

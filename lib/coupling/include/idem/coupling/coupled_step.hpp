@@ -230,12 +230,19 @@ class CoupledStep {
   // ConfigError: bad options, gravity that differs, a grain whose centre lies outside the fluid
   // box, a grain without mass. NumericalError: a grain whose density ratio ρ_s/ρ_f is below the
   // stable bound (see Stability above), naming the grain, its ratio and the bound.
+  // distribution: the fluid's (cfd/solver.hpp); kSlabs splits it into z-slabs over the MPI ranks,
+  // every rank calling every method in the same order with the same grains (all of them, their
+  // states current: a decomposed DEM gathers them before each fluid step, wet_run.cpp). The
+  // coverage and the loads are then computed on every rank alike, the serial ones bit for bit
+  // (rigid_velocity.cpp gathers the covered faces' velocities); ConfigError for the interpolated
+  // imposition and the fluid internal-inertia form, which read the fluid per grain.
   CoupledStep(dem::System& system, const cfd::FluidOptions& fluid, const CouplingOptions& options,
-              const dem::DemSettings& dem = {});
+              const dem::DemSettings& dem = {}, cfd::FluidDistribution distribution = cfd::FluidDistribution::kSerial);
   // The same on an engine already built over `system` (a dem::Runner's), which then must not
   // be stepped by anyone else between coupled steps.
   CoupledStep(dem::System& system, dem::Engine& engine, const cfd::FluidOptions& fluid,
-              const CouplingOptions& options, const dem::DemSettings& dem = {});
+              const CouplingOptions& options, const dem::DemSettings& dem = {},
+              cfd::FluidDistribution distribution = cfd::FluidDistribution::kSerial);
   ~CoupledStep();
   CoupledStep(const CoupledStep&) = delete;
   CoupledStep& operator=(const CoupledStep&) = delete;
@@ -278,7 +285,9 @@ class CoupledStep {
   // fluid step (the rigid internal-inertia term's memory), its length, the time and step count,
   // and each grain's held fluid load (external force and torque). restore_state continues to the
   // same bits (SchemaError for a checkpoint of another grain count).
-  void save_state(const h5::Group& g) const;
+  // Distributed: collective, the group on rank 0 and nullptr on the others.
+  void save_state(const h5::Group& g) const { save_state(&g); }
+  void save_state(const h5::Group* g) const;
   void restore_state(const h5::Group& g);
   std::int64_t step_count() const { return steps_; }
   // The largest DEM step (s) the automatic rule allows, and the critical one.
@@ -286,7 +295,7 @@ class CoupledStep {
   double dem_critical_step() const { return dem_critical_; }
 
  private:
-  void init(const dem::DemSettings& dem);
+  void init(const dem::DemSettings& dem, cfd::FluidDistribution distribution);
   void check_grains_in_box() const;
   // The momentum per unit ρ_f (force) and its moment (torque) that a rigid velocity change dv,
   // dw of grain g gives the faces the imposition holds for it (InternalInertia::kRigid), and, when

@@ -72,7 +72,13 @@ struct WetCheckpoints {
 
 // Runs `system` in the fluid and writes `output` (+ .xdmf) with the root attributes `info` and
 // /parameters from `meta` (its condition is set to "wet").
+// With `domain` (several MPI ranks; collective): the DEM is decomposed into its blocks
+// (dem/domain.hpp) and the fluid into z-slabs (cfd/solver.hpp); before each fluid step every rank
+// gathers every grain's state, computes the coverage and the loads alike (coupled_step.hpp), and
+// the owners' DEM sub-steps use them; rank 0 writes the run and the checkpoints. The result is
+// the serial run's bit for bit (cli.simulate_mpi).
 WetRunSummary run_wet(dem::System& system, const WetRunSettings& settings, const std::string& output,
-                      const h5::FileInfo& info, dem::RunMetadata meta, const WetCheckpoints& checkpoints = {});
+                      const h5::FileInfo& info, dem::RunMetadata meta, const WetCheckpoints& checkpoints = {},
+                      dem::Domain* domain = nullptr);
 
 }  // namespace idem::coupling

@@ -113,7 +113,9 @@ class Runner {
   void save_checkpoint(const std::string& path, const std::string& config_text) const;
 
   // What a coupled run adds to each checkpoint (group /coupled) and reads back in restore().
-  std::function<void(const h5::Group&)> save_extra;
+  // Decomposed, save_extra is called on every rank (it may gather), with the group on rank 0
+  // and nullptr on the others.
+  std::function<void(const h5::Group*)> save_extra;
   std::function<void(const h5::Group&)> restore_extra;
 
   // Writes the run (H5MD) with root attributes `info`; /parameters holds `meta`, the material,
