@@ -10,6 +10,7 @@
 #                       max_position_error_m against the 1-rank run of its column (0: bit for bit)
 #   mpi_cost_model.csv  the model fitted to the strong-scaling rows, projected to 64 and 512 ranks
 #                       (strong: the same column; weak: the 1-rank column's grains per rank)
+#   mpi_wet_scaling.csv with WET_ASSEMBLY set: wet runs on 1 and 2 ranks (bench/mpi_wet_scaling.sh)
 #   mpi_poisson.csv     the wet tank's pressure solve (480 x 12 x 515 cells): serial on 1 and 2
 #                       threads, distributed (cfd/poisson_mpi.hpp) on 2 ranks, with its difference
 #                       from the serial solve
@@ -87,5 +88,10 @@ P="$OUT/.mpi_poisson.csv.part"
 "$MPIRUN" -n 1 "$BIN/bench_mpi" poisson --threads 2 >> "$P"
 "$MPIRUN" -n 2 "$BIN/bench_mpi" poisson --threads 1 >> "$P"
 mv "$P" "$OUT/mpi_poisson.csv"
+# Wet runs: the DEM in blocks and the fluid in z-slabs (bench/mpi_wet_scaling.sh), on the tank of
+# the first assembly of the sample (WET_ASSEMBLY; skipped when unset).
+if [ -n "${WET_ASSEMBLY:-}" ]; then
+  BIN="$BIN" MPIRUN="$MPIRUN" WORK="$OUT/mpi_wet_work" bash "$HERE/mpi_wet_scaling.sh" "$WET_ASSEMBLY" "$OUT"
+fi
 log "wrote $OUT/mpi_scaling.csv, $OUT/mpi_cost_model.csv and $OUT/mpi_poisson.csv"
 column -s, -t < "$OUT/mpi_scaling.csv" | cut -c1-220 >&2

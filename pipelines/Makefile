@@ -147,13 +147,15 @@ bench-wet: $(OUT)/assemblies/$(WET_MORPH).h5
 	BIN=$(BIN) THREADS=$(if $(filter 0,$(THREADS)),2,$(THREADS)) END_TIME=$(END_TIME) CONFIG=$(CONFIG) WET_CONFIG=$(WET_CONFIG) \
 	  bash $(ROOT)/bench/wet_collapse.sh $< $(OUT)/bench
 
-# The DEM decomposed over MPI ranks (issue 8): strong and weak scaling of a 5,000-grain column on
-# 1 and 2 ranks, bit-for-bit against the 1-rank run, and the cost model projected to 64 and 512
-# ranks (bench/mpi_scaling.sh: mpi_scaling.csv, mpi_cost_model.csv; MPIRUN as for mpi-sweep).
+# simulate decomposed over MPI ranks (issue 8): strong and weak scaling of a 5,000-grain dry column
+# on 1 and 2 ranks, bit-for-bit against the 1-rank run, and the cost model projected to 64 and 512
+# ranks; the wet tank of $(WET_MORPH) and a box of settling spheres, the DEM in blocks and the
+# fluid in z-slabs (bench/mpi_scaling.sh, bench/mpi_wet_scaling.sh: mpi_scaling.csv,
+# mpi_cost_model.csv, mpi_poisson.csv, mpi_wet_scaling.csv; MPIRUN as for mpi-sweep).
 .PHONY: bench-mpi
-bench-mpi: $(OUT)/grains.h5
+bench-mpi: $(OUT)/grains.h5 $(OUT)/assemblies/$(WET_MORPH).h5
 	@mkdir -p $(OUT)/bench
-	BIN=$(BIN) MPIRUN="$(MPIRUN)" bash $(ROOT)/bench/mpi_scaling.sh $< $(OUT)/bench
+	BIN=$(BIN) MPIRUN="$(MPIRUN)" WET_ASSEMBLY=$(OUT)/assemblies/$(WET_MORPH).h5 bash $(ROOT)/bench/mpi_scaling.sh $< $(OUT)/bench
 
 bench: bench-cfd bench-edt bench-stages bench-dem bench-coupling bench-wet bench-mpi
 	@echo "bench: CSV files in $(OUT)/bench"

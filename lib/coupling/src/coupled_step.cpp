@@ -229,6 +229,7 @@ void CoupledStep::init(const dem::DemSettings& dem, cfd::FluidDistribution distr
 
   solver_ = std::make_unique<cfd::FluidSolver>(fluid_options_, distribution);
   if (solver_->distributed()) {
+    coverage_.set_shared(true);  // every grain's coverage on every rank, each computed on one
     if (options_.imposition == Imposition::kInterpolated)
       throw ConfigError(cat("coupling.imposition: interpolated has no distributed form yet (it reads the fluid around "
                             "each grain); over ", solver_->ranks(), " MPI ranks use threshold or blend, or one rank"));

@@ -2,6 +2,7 @@
 // steps 1–3 after eq. 33). The header states the rules; this file says why it is built so.
 #include "idem/coupling/solid_fraction.hpp"
 
+#include <mpi.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -440,6 +441,52 @@ SolidCoverage::SolidCoverage(const cfd::Grid& grid, SolidFractionOptions options
   }
 }
 
+void SolidCoverage::gather_shared(const std::vector<std::size_t>& todo, int rank, int ranks) {
+  // Each coverage as doubles (the indices are small integers, exact): g, volume, examined, the
+  // cell and face counts, then per cell i, j, k, fraction, half[3][2] and per face axis, i, j, k,
+  // fraction.
+  std::vector<double> out;
+  for (std::size_t q = rank; q < todo.size(); q += ranks) {
+    const GrainCoverage& c = grains_[todo[q]];
+    out.insert(out.end(), {double(todo[q]), c.volume, double(c.examined), double(c.cells.size()), double(c.faces.size())});
+    for (const CellFraction& f : c.cells) {
+      out.insert(out.end(), {double(f.cell[0]), double(f.cell[1]), double(f.cell[2]), f.fraction});
+      for (int a = 0; a < 3; ++a) out.insert(out.end(), {f.half[a][0], f.half[a][1]});
+    }
+    for (const FaceFraction& f : c.faces)
+      out.insert(out.end(), {double(f.axis), double(f.face[0]), double(f.face[1]), double(f.face[2]), f.fraction});
+  }
+  const int size = static_cast<int>(out.size());
+  std::vector<int> counts(ranks), offsets(ranks, 0);
+  MPI_Allgather(&size, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  for (int r = 1; r < ranks; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<double> all(static_cast<std::size_t>(offsets.back()) + counts.back());
+  MPI_Allgatherv(out.data(), size, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  for (std::size_t at = 0; at < all.size();) {
+    const std::size_t g = static_cast<std::size_t>(all[at]);
+    GrainCoverage& c = grains_[g];
+    c = GrainCoverage{};
+    c.volume = all[at + 1];
+    c.examined = static_cast<std::size_t>(all[at + 2]);
+    const std::size_t cells = static_cast<std::size_t>(all[at + 3]), faces = static_cast<std::size_t>(all[at + 4]);
+    at += 5;
+    c.cells.resize(cells);
+    for (CellFraction& f : c.cells) {
+      f.cell = {int(all[at]), int(all[at + 1]), int(all[at + 2])};
+      f.fraction = all[at + 3];
+      for (int a = 0; a < 3; ++a) f.half[a] = {all[at + 4 + 2 * a], all[at + 5 + 2 * a]};
+      at += 10;
+    }
+    c.faces.resize(faces);
+    for (FaceFraction& f : c.faces) {
+      f.axis = int(all[at]);
+      f.face = {int(all[at + 1]), int(all[at + 2]), int(all[at + 3])};
+      f.fraction = all[at + 4];
+      at += 5;
+    }
+  }
+}
+
 void SolidCoverage::update(const dem::System& system) {
   const std::size_t count = system.grains.size();
   for (std::size_t g = 0; g < count; ++g) {
@@ -496,9 +543,20 @@ void SolidCoverage::update(const dem::System& system) {
     grains_.assign(count, GrainCoverage{});
     computed_at_.assign(count, Pose{});
   }
+  // Shared: this rank computes every ranks-th grain of those to redo, then all are gathered.
+  int rank = 0, ranks = 1;
+  if (shared_) {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  }
+  std::vector<std::size_t> todo;
+  for (std::size_t g = 0; g < count; ++g)
+    if (redo[g]) todo.push_back(g);
+  std::vector<char> mine(count, 0);
+  for (std::size_t q = 0; q < todo.size(); ++q) mine[todo[q]] = static_cast<int>(q % ranks) == rank;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const auto& r) {
     for (std::size_t g = r.begin(); g != r.end(); ++g) {
-      if (!redo[g]) continue;
+      if (!mine[g]) continue;
       const dem::Grain& grain = system.grains[g];
       const dem::Shape& shape = system.shapes[grain.shape];
       const Placement p = place(shape, grain, static_cast<long>(g));
@@ -507,6 +565,13 @@ void SolidCoverage::update(const dem::System& system) {
       computed_at_[g] = Pose{grain.shape, grain.position, grain.orientation};
     }
   });
+  if (ranks > 1) {
+    gather_shared(todo, rank, ranks);
+    for (std::size_t g : todo) {
+      const dem::Grain& grain = system.grains[g];
+      computed_at_[g] = Pose{grain.shape, grain.position, grain.orientation};
+    }
+  }
   recomputed_ = static_cast<std::size_t>(std::count(redo.begin(), redo.end(), 1));
   // Sums in grain order, so the bits do not depend on the thread count.
   max_cell_sum_ = 0;

@@ -135,6 +135,11 @@ class SolidCoverage {
   // when its state is not finite, its centre of mass lies outside the fluid box, φ is not finite,
   // or solid turns up beyond its shape's bounding radius; ConfigError for a bad shape index.
   void update(const dem::System& system);
+  // Shared over the MPI ranks (a distributed fluid, coupled_step.hpp): update() is then
+  // collective; the grains to recompute are dealt round-robin over the ranks, and each rank's
+  // results are gathered on all (MPI_Allgatherv), so every rank holds every grain's coverage, the
+  // one a serial update computes bit for bit. (examined_cells is not gathered.)
+  void set_shared(bool shared) { shared_ = shared; }
 
   const cfd::Grid& grid() const { return grid_; }
   const SolidFractionOptions& options() const { return options_; }
@@ -155,6 +160,9 @@ class SolidCoverage {
   std::size_t recomputed() const { return recomputed_; }
 
  private:
+  // set_shared: gathers the coverages of the grains `todo` (ascending) computed on their ranks.
+  void gather_shared(const std::vector<std::size_t>& todo, int rank, int ranks);
+  bool shared_ = false;
   std::size_t cell_index(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * grid_.cells[1] + j) * grid_.cells[0] + i;
   }
