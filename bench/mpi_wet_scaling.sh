@@ -17,6 +17,11 @@
 # t1/tN), identical (1: /particles and /fields of the N-rank run bit for bit the 1-rank run's;
 # weak rows compare nothing, their problems differ: -). Each row the median of REPEAT (3) runs.
 # Variables: BIN, MPIRUN, WET_TIME, REPEAT, THREADS (1 per rank). Only meaningful with two free cores.
+#
+# And OUT_DIR/mpi_fluid_phases.csv: where the fluid-only tank's step time goes on 1 and 2 ranks
+# (rank 0; FluidSolver::times()): steps_s, poisson_s (the pressure solves, the distributed
+# transposes included), halo_s, z_lines_s (Crank–Nicolson along z, the pipeline included),
+# reduce_s, compute_s (the rest: the kernels) and each per step; from the last of the REPEAT runs.
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/.." && pwd)
@@ -101,6 +106,7 @@ timed() {  # ranks output input args...
     cells=$(sed -n -e 's/.*; fluid \([0-9]*\) x \([0-9]*\) x \([0-9]*\) cells.*/\1x\2x\3/p' \
                    -e 's/.*fluid: \([0-9]*\) x \([0-9]*\) x \([0-9]*\) cells of.*/\1x\2x\3/p' "$err" | tail -1)
     rows+=("$wall,$fsteps,${steps:-0},${grains:-0},$cells")
+    cp "$err" "$out.log"
   done
   printf '%s\n' "${rows[@]}" | sort -t, -k1,1g | sed -n "$(( (REPEAT + 1) / 2 ))p"
 }
@@ -127,6 +133,22 @@ F2=$(timed 2 "$WORK/tankf2.h5" "$WORK/tank_fluid.yaml")
 t1=${F1%%,*}
 row strong tank_fluid_only 1 "$F1" "$t1" 1
 row strong tank_fluid_only 2 "$F2" "$t1" "$(h5diff -q "$WORK/tankf1.h5" "$WORK/tankf2.h5" /fields >/dev/null 2>&1 && echo 1 || echo 0)"
+# The phases of the fluid-only runs, from their logs.
+P="$OUT/.mpi_fluid_phases.csv.part"
+echo "ranks,steps,steps_s,poisson_s,halo_s,z_lines_s,reduce_s,compute_s,per_step_s,poisson_per_step_s,compute_per_step_s" > "$P"
+for n in 1 2; do
+  line=$(grep "of which Poisson" "$WORK/tankf$n.h5.log" | tail -1)
+  st=$(echo "$line" | sed -n 's/.*steps \([0-9.e+-]*\) s, of which.*/\1/p')
+  po=$(echo "$line" | sed -n 's/.*Poisson solves \([0-9.e+-]*\) s.*/\1/p')
+  ha=$(echo "$line" | sed -n 's/.*halo exchanges \([0-9.e+-]*\) s.*/\1/p')
+  zl=$(echo "$line" | sed -n 's/.*z line solves \([0-9.e+-]*\) s.*/\1/p')
+  re=$(echo "$line" | sed -n 's/.*reductions \([0-9.e+-]*\) s.*/\1/p')
+  awk -v n="$n" -v k="$(echo "$F1" | cut -d, -f2)" -v st="$st" -v po="$po" -v ha="${ha:-0}" -v zl="$zl" -v re="${re:-0}" 'BEGIN {
+    c = st - po - ha - zl - re
+    printf "%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f\n", n, k, st, po, ha, zl, re, c, st / k, po / k, c / k }' >> "$P"
+done
+mv "$P" "$OUT/mpi_fluid_phases.csv"
+column -s, -t < "$OUT/mpi_fluid_phases.csv" >&2
 log "weak: the settling-spheres box, 8 spheres and 64 x 64 x 128 cells on 1 rank, twice that on 2"
 W1=$(timed 1 "$WORK/box1.h5" "$WORK/box1.yaml")
 W2=$(timed 2 "$WORK/box2.h5" "$WORK/box2.yaml")

@@ -99,6 +99,14 @@ FluidRunSummary run_fluid(const FluidOptions& fluid, const SimulateOptions& simu
   summary.frames = frames;
   if (writer) writer->commit();
   double umax = solver.max_velocity();
+  if (solver.distributed()) {
+    const FluidTimes& t = solver.times();
+    log::info("fluid, rank 0 of ", solver.ranks(), ": steps ", t.step, " s, of which Poisson solves ", t.poisson,
+              " s, halo exchanges ", t.halo, " s, z line solves ", t.z_lines, " s, reductions ", t.reduce, " s");
+  } else {
+    const FluidTimes& t = solver.times();
+    log::info("fluid: steps ", t.step, " s, of which Poisson solves ", t.poisson, " s, z line solves ", t.z_lines, " s");
+  }
   const double h = std::min({g.spacing(0), g.spacing(1), g.spacing(2)});
   log::info("fluid: ", summary.steps, " steps to t = ", summary.end_time, " s in ", format_duration(summary.wall_seconds),
             " (", format_count(summary.cell_updates_per_second), " cell-updates/s); max|∇·u| = ",

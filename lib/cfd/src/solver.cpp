@@ -11,6 +11,7 @@
 #include "idem/cfd/poisson_mpi.hpp"
 #include "idem/core/error.hpp"
 #include "idem/core/strings.hpp"
+#include "idem/core/timer.hpp"
 #include "idem/io/h5.hpp"
 
 namespace idem::cfd {
@@ -571,11 +572,13 @@ void FluidSolver::solve_viscous(int c, double beta) {
     if (!active_[a] || line_rows_[c][a].empty()) continue;
     const LineFactors f = factor_line(line_rows_[c][a], periodic_[a], beta);
     const std::ptrdiff_t s = d.stride(a);
+    const Timer z_timer;
     if (a == 2 && distributed()) {
       std::array<int, 3> zlo = lo, zhi = hi;
       zlo[2] = whole_lo[2];
       zhi[2] = whole_hi[2];
       solve_z_lines(&f, d, zlo, zhi);
+      times_.z_lines += z_timer.seconds();
     } else if (a == 0) {
       // Lines along x, in blocks of up to 16 (solve_line_block).
       std::vector<std::ptrdiff_t> offsets;
@@ -595,6 +598,7 @@ void FluidSolver::solve_viscous(int c, double beta) {
         idx[b] = q;
         solve_lines(f, d.data() + d.index(idx[0], idx[1], idx[2]), s, width);
       });
+      if (a == 2) times_.z_lines += z_timer.seconds();
     }
   }
 }
@@ -792,6 +796,12 @@ void FluidSolver::fail_unstable(const std::string& what, double dt, double umax)
 }
 
 StepInfo FluidSolver::step(double dt) {
+  const Timer step_timer;
+  struct AddOnExit {  // step() as a whole, however it leaves
+    const Timer& t;
+    double& total;
+    ~AddOnExit() { total += t.seconds(); }
+  } add_on_exit{step_timer, times_.step};
   if (!(dt > 0) || !std::isfinite(dt)) throw NumericalError(cat("fluid: time step ", dt, " s at step ", steps_, " is not positive"));
   StepInfo info;
   info.dt = dt;
@@ -1032,6 +1042,7 @@ void FluidSolver::clip(std::array<int, 3>& lo, std::array<int, 3>& hi) const {
 
 void FluidSolver::halo(Field& f) const {
   if (ranks_ == 1) return;
+  const Timer timer;
   const int below = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
   const int above = rank_ < ranks_ - 1 ? rank_ + 1 : MPI_PROC_NULL;
   const int count = static_cast<int>(f.plane_size());
@@ -1041,6 +1052,7 @@ void FluidSolver::halo(Field& f) const {
                MPI_STATUS_IGNORE);
   MPI_Sendrecv(f.plane(ke_ - 1), count, MPI_DOUBLE, above, 72, f.plane(kb_ - 1), count, MPI_DOUBLE, below, 72,
                MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  times_.halo += timer.seconds();
 }
 
 void FluidSolver::halo_velocity() {
@@ -1057,7 +1069,9 @@ void FluidSolver::reduce_max(double* v, int n) const {
     buf[q] = nan ? -std::numeric_limits<double>::infinity() : v[q];
     buf[n + q] = nan ? 1.0 : 0.0;
   }
+  const Timer timer;
   MPI_Allreduce(MPI_IN_PLACE, buf.data(), 2 * n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  times_.reduce += timer.seconds();
   for (int q = 0; q < n; ++q) v[q] = buf[n + q] > 0 ? std::numeric_limits<double>::quiet_NaN() : buf[q];
 }
 
@@ -1065,6 +1079,7 @@ double FluidSolver::ordered_sum(const std::vector<double>& planes) const {
   const std::vector<double>* all = &planes;
   std::vector<double> gathered;
   if (ranks_ > 1) {
+    const Timer timer;
     const int mine = static_cast<int>(planes.size());
     std::vector<int> counts(ranks_), offsets(ranks_, 0);
     MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
@@ -1073,6 +1088,7 @@ double FluidSolver::ordered_sum(const std::vector<double>& planes) const {
     MPI_Allgatherv(planes.data(), mine, MPI_DOUBLE, gathered.data(), counts.data(), offsets.data(), MPI_DOUBLE,
                    MPI_COMM_WORLD);
     all = &gathered;
+    times_.reduce += timer.seconds();
   }
   double s = 0;
   for (double v : *all) s += v;
@@ -1166,8 +1182,10 @@ void FluidSolver::gather_cells(std::vector<double>& local, std::size_t per_cell)
 double* FluidSolver::poisson_rhs() { return mpi_poisson_ ? mpi_poisson_->rhs() : poisson_->rhs(); }
 
 void FluidSolver::poisson_solve() {
+  const Timer timer;
   if (mpi_poisson_) mpi_poisson_->solve();
   else poisson_->solve();
+  times_.poisson += timer.seconds();
 }
 
 }  // namespace idem::cfd

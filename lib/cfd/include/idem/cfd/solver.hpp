@@ -96,6 +96,16 @@ enum class FluidDistribution {
 
 class MpiFftPoisson;
 
+// Where a solver's time went (s, this rank, since construction): for the distributed cost model
+// (bench/mpi_wet_scaling.sh). The rest of step() is the kernels' compute.
+struct FluidTimes {
+  double poisson = 0;  // the pressure solves (distributed: the transposes included)
+  double halo = 0;     // ghost-plane exchanges (0 on one rank)
+  double z_lines = 0;  // the Crank–Nicolson solves along z (distributed: the pipeline waits included)
+  double reduce = 0;   // reductions and gathers of sums (0 on one rank)
+  double step = 0;     // step() as a whole
+};
+
 class FluidSolver {
  public:
   // Checks `options` (ConfigError), plans the pressure solver, and sets and projects the
@@ -118,6 +128,7 @@ class FluidSolver {
   int plane_end() const { return ke_; }
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
+  const FluidTimes& times() const { return times_; }
 
   // A checkpoint's share of the solver: the velocity components and the pressure with their
   // ghost layers, the time and the step count, into / from group `g` (a restored solver continues
@@ -230,6 +241,7 @@ class FluidSolver {
   std::unique_ptr<PoissonSolver> poisson_;
   std::unique_ptr<MpiFftPoisson> mpi_poisson_;
   int kb_ = 0, ke_ = 0, rank_ = 0, ranks_ = 1;
+  mutable FluidTimes times_;
   VelocityConstraint constraint_;
   double time_ = 0;
   long steps_ = 0;
