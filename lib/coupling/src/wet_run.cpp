@@ -161,6 +161,9 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
       field_frames = static_cast<int>(g.attr_double("field_frames"));
       last_field_time = g.attr_double("last_field_time");
     } else {  // a checkpoint of a serial run before these attributes: its writer knows
+      if (!fields)
+        throw SchemaError(cat(g.where(), ": a checkpoint from before decomposed wet runs (no field_frames): "
+                                         "restart it on one rank"));
       field_frames = fields->frames();
       last_field_time = fields->last_time();
     }
