@@ -240,6 +240,7 @@ void CoupledStep::init(const dem::DemSettings& dem, cfd::FluidDistribution distr
   // Every stage of the RK3 step imposes the grains' velocity between its prediction and its
   // projection, and the momentum each imposition gives the fluid adds to the step's exchange.
   solver_->set_velocity_constraint([this](cfd::FluidSolver& solver, double) {
+    const Timer timer;
     for (int pass = 0; pass < options_.forcing_iterations; ++pass) {
       // Multi-direct forcing (Luo et al. 2007; Kempe & Fröhlich 2012): a projection between
       // passes, so that the stage's own projection starts from a field that already nearly
@@ -254,6 +255,7 @@ void CoupledStep::init(const dem::DemSettings& dem, cfd::FluidDistribution distr
         stage_exchange_[g].angular_momentum += ex[g].angular_momentum;
       }
     }
+    seconds_imposition_ += timer.seconds();
   });
 }
 
@@ -409,6 +411,7 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
     }
     const bool have_last = rigid_form && last_velocity_.size() == n && last_dt_ > 0;
 
+    const Timer load_timer;
     const std::vector<HydrodynamicLoad> exchange = exchange_loads(stage_exchange_, dt);
     const double rho_f = fluid_options_.density;
     loads_.assign(system_.grains.size(), GrainLoad{});
@@ -458,6 +461,7 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
       last_angular_velocity_ = std::move(w_now);
       last_dt_ = dt;
     }
+    seconds_loads_ += load_timer.seconds();
     info.seconds_fluid = timer.seconds();
     ++steps_;
     time_ = solver_->time();

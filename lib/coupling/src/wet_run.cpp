@@ -179,6 +179,13 @@ WetRunSummary run_wet(dem::System& system, const WetRunSettings& s, const std::s
   // The last fluid state, unless a frame holds it (the same decision on every rank).
   if (coupled.time() > last_field_time + 1e-12) field_frame();
   sum.fluid_frames = field_frames;
+  {
+    const cfd::FluidTimes& t = coupled.fluid().times();
+    log::info("fluid phases", domain ? cat(" (rank 0 of ", domain->size(), ")") : std::string(), ": steps ", t.step,
+              " s, of which Poisson solves ", t.poisson, " s, halo exchanges ", t.halo, " s, z line solves ", t.z_lines,
+              " s, reductions ", t.reduce, " s, impositions ", coupled.seconds_imposition(), " s; loads ",
+              coupled.seconds_loads(), " s");
+  }
   sum.mean_substeps = sum.fluid_steps > 0 ? static_cast<double>(substeps_total) / sum.fluid_steps : 0.0;
   if (!root) return sum;
 

@@ -290,6 +290,10 @@ class CoupledStep {
   void save_state(const h5::Group* g) const;
   void restore_state(const h5::Group& g);
   std::int64_t step_count() const { return steps_; }
+  // Wall time (s, this rank, since construction) in the rigid-velocity impositions of the fluid
+  // stages (the distributed gather of the covered faces included), and in the loads after them.
+  double seconds_imposition() const { return seconds_imposition_; }
+  double seconds_loads() const { return seconds_loads_; }
   // The largest DEM step (s) the automatic rule allows, and the critical one.
   double dem_time_step() const { return dem_dt_max_; }
   double dem_critical_step() const { return dem_critical_; }
@@ -325,6 +329,7 @@ class CoupledStep {
   double last_dt_ = 0;
   double time_ = 0;
   std::int64_t steps_ = 0;
+  double seconds_imposition_ = 0, seconds_loads_ = 0;
 };
 
 }  // namespace idem::coupling
