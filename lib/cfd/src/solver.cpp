@@ -10,6 +10,7 @@
 
 #include "idem/cfd/poisson_mpi.hpp"
 #include "idem/core/error.hpp"
+#include "idem/core/mpi_env.hpp"
 #include "idem/core/strings.hpp"
 #include "idem/core/timer.hpp"
 #include "idem/io/h5.hpp"
@@ -1080,13 +1081,7 @@ double FluidSolver::ordered_sum(const std::vector<double>& planes) const {
   std::vector<double> gathered;
   if (ranks_ > 1) {
     const Timer timer;
-    const int mine = static_cast<int>(planes.size());
-    std::vector<int> counts(ranks_), offsets(ranks_, 0);
-    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    for (int r = 1; r < ranks_; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-    gathered.resize(offsets.back() + counts.back());
-    MPI_Allgatherv(planes.data(), mine, MPI_DOUBLE, gathered.data(), counts.data(), offsets.data(), MPI_DOUBLE,
-                   MPI_COMM_WORLD);
+    gathered = mpi::gather_ranks(planes, true);
     all = &gathered;
     times_.reduce += timer.seconds();
   }
@@ -1152,31 +1147,15 @@ std::vector<double> FluidSolver::gather_field(const Field& f) const {
   // Rank r sends its planes [kb, ke), rank 0 also plane −1, the last rank also n_z and n_z + 1:
   // together the serial layout's planes −1 … n_z + 1 in order.
   const int first = low_end() ? kb_ - 1 : kb_, last = high_end() ? ke_ + 2 : ke_;
-  const int plane = static_cast<int>(f.plane_size());
-  const int mine = (last - first) * plane;
-  std::vector<int> counts(ranks_), offsets(ranks_, 0);
-  MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::vector<double> out;
-  if (rank_ == 0) {
-    for (int r = 1; r < ranks_; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-    out.resize(static_cast<std::size_t>(plane) * (n_[2] + 3));
-  }
-  MPI_Gatherv(f.plane(first), mine, MPI_DOUBLE, out.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  return out;
+  const double* from = f.plane(first);
+  return mpi::gather_ranks(std::vector<double>(from, from + (last - first) * f.plane_size()), false);
 }
 
 void FluidSolver::gather_cells(std::vector<double>& local, std::size_t per_cell) const {
   if (ranks_ == 1) return;
-  const int mine = static_cast<int>(local.size());
-  std::vector<int> counts(ranks_), offsets(ranks_, 0);
-  MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::vector<double> out;
-  if (rank_ == 0) {
-    for (int r = 1; r < ranks_; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-    out.resize(grid_.cell_count() * per_cell);
-  }
-  MPI_Gatherv(local.data(), mine, MPI_DOUBLE, out.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  local.swap(out);
+  local = mpi::gather_ranks(local, false);
+  if (rank_ == 0 && local.size() != grid_.cell_count() * per_cell)
+    throw std::logic_error("cfd::FluidSolver::gather_cells: the ranks' planes do not make the grid");
 }
 
 double* FluidSolver::poisson_rhs() { return mpi_poisson_ ? mpi_poisson_->rhs() : poisson_->rhs(); }

@@ -2,6 +2,8 @@
 
 #include <mpi.h>
 
+#include <vector>
+
 #include <cstdlib>
 #include <initializer_list>
 
@@ -37,6 +39,39 @@ Environment::~Environment() {
 void Environment::abort(int code) const {
   if (active_) MPI_Abort(MPI_COMM_WORLD, code);
   std::exit(code);
+}
+
+namespace {
+
+template <class T>
+std::vector<T> gather_ranks_of(const std::vector<T>& mine, MPI_Datatype type, bool everywhere) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(size), displs(size);
+  if (everywhere) MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  else MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<T> out;
+  if (everywhere || rank == 0) {
+    int total = 0;
+    for (int r = 0; r < size; ++r) displs[r] = total, total += counts[r];
+    out.resize(total);
+  }
+  if (everywhere)
+    MPI_Allgatherv(mine.data(), count, type, out.data(), counts.data(), displs.data(), type, MPI_COMM_WORLD);
+  else
+    MPI_Gatherv(mine.data(), count, type, out.data(), counts.data(), displs.data(), type, 0, MPI_COMM_WORLD);
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> gather_ranks(const std::vector<double>& mine, bool everywhere) {
+  return gather_ranks_of(mine, MPI_DOUBLE, everywhere);
+}
+std::vector<char> gather_ranks(const std::vector<char>& mine, bool everywhere) {
+  return gather_ranks_of(mine, MPI_BYTE, everywhere);
 }
 
 }  // namespace idem::mpi

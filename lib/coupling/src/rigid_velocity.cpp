@@ -11,6 +11,7 @@
 
 #include "idem/cfd/solver.hpp"
 #include "idem/core/error.hpp"
+#include "idem/core/mpi_env.hpp"
 #include "idem/core/strings.hpp"
 
 namespace idem::coupling {
@@ -149,11 +150,9 @@ std::vector<std::vector<double>> gather_covered_faces(const SolidCoverage& cover
       ++counts[r];
       if (r == rank) mine.push_back(solver.velocity(f.axis)(f.face[0], f.face[1], f.face[2]));
     }
-  std::vector<int> offsets(ranks, 0);
+  std::vector<int> offsets(ranks, 0);  // where each rank's faces start in the gathered list
   for (int r = 1; r < ranks; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> all(static_cast<std::size_t>(offsets.back()) + counts.back());
-  MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
-                 MPI_DOUBLE, MPI_COMM_WORLD);
+  const std::vector<double> all = mpi::gather_ranks(mine, true);
   std::vector<std::vector<double>> out(coverage.grain_count());
   std::vector<int> cursor = offsets;
   for (std::size_t g = 0; g < coverage.grain_count(); ++g) {

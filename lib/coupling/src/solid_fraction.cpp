@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "idem/core/error.hpp"
+#include "idem/core/mpi_env.hpp"
 #include "idem/core/strings.hpp"
 
 namespace idem::coupling {
@@ -456,12 +457,7 @@ void SolidCoverage::gather_shared(const std::vector<std::size_t>& todo, int rank
     for (const FaceFraction& f : c.faces)
       out.insert(out.end(), {double(f.axis), double(f.face[0]), double(f.face[1]), double(f.face[2]), f.fraction});
   }
-  const int size = static_cast<int>(out.size());
-  std::vector<int> counts(ranks), offsets(ranks, 0);
-  MPI_Allgather(&size, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  for (int r = 1; r < ranks; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> all(static_cast<std::size_t>(offsets.back()) + counts.back());
-  MPI_Allgatherv(out.data(), size, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  const std::vector<double> all = mpi::gather_ranks(out, true);
   for (std::size_t at = 0; at < all.size();) {
     const std::size_t g = static_cast<std::size_t>(all[at]);
     GrainCoverage& c = grains_[g];

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "idem/core/error.hpp"
+#include "idem/core/mpi_env.hpp"
 #include "idem/core/strings.hpp"
 #include "idem/core/timer.hpp"
 
@@ -87,27 +88,6 @@ std::vector<char> alltoallv(const std::vector<std::vector<char>>& out, int size,
                 recv_displs.data(), MPI_BYTE, MPI_COMM_WORLD);
   recv.resize(total);
   return recv;
-}
-
-// Every rank's `mine` concatenated in rank order, on every rank (`everywhere`) or on rank 0 only
-// (the others get nothing); collective.
-template <class T>
-std::vector<T> gather_all_ranks(const std::vector<T>& mine, MPI_Datatype type, bool everywhere, int rank, int size) {
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(size), displs(size);
-  if (everywhere) MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  else MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::vector<T> out;
-  if (everywhere || rank == 0) {
-    int total = 0;
-    for (int r = 0; r < size; ++r) displs[r] = total, total += counts[r];
-    out.resize(total);
-  }
-  if (everywhere)
-    MPI_Allgatherv(mine.data(), count, type, out.data(), counts.data(), displs.data(), type, MPI_COMM_WORLD);
-  else
-    MPI_Gatherv(mine.data(), count, type, out.data(), counts.data(), displs.data(), type, 0, MPI_COMM_WORLD);
-  return out;
 }
 
 int pair_grain_b(std::uint64_t key) { return static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffu)); }
@@ -252,7 +232,7 @@ void Domain::exchange(System& sys, std::vector<PairHistory>& history, double cut
       x.insert(x.end(), sys.grains[i].position.data(), sys.grains[i].position.data() + 3);
       x.push_back(weight(i));
     }
-    const std::vector<double> all = gather_all_ranks(x, MPI_DOUBLE, true, rank_, size_);
+    const std::vector<double> all = mpi::gather_ranks(x, true);
     const int total = static_cast<int>(all.size());
     std::vector<Weighted> points(total / 4);
     for (int k = 0; k < total / 4; ++k)
@@ -402,7 +382,7 @@ std::vector<double> owned_rows(const System& sys, const std::vector<int>& owned)
 
 void Domain::gather_to_root(System& sys) {
   Timer timer;
-  const std::vector<double> all = gather_all_ranks(owned_rows(sys, owned_), MPI_DOUBLE, false, rank_, size_);
+  const std::vector<double> all = mpi::gather_ranks(owned_rows(sys, owned_), false);
   if (root()) {
     const int total = static_cast<int>(all.size());
     if (total != n_ * (kState + 1))
@@ -414,7 +394,7 @@ void Domain::gather_to_root(System& sys) {
 }
 
 void Domain::gather_all(System& sys) {
-  const std::vector<double> all = gather_all_ranks(owned_rows(sys, owned_), MPI_DOUBLE, true, rank_, size_);
+  const std::vector<double> all = mpi::gather_ranks(owned_rows(sys, owned_), true);
   for (std::size_t at = 0; at + kState + 1 <= all.size(); at += kState + 1)
     unpack_state(all.data() + at + 1, sys.grains[static_cast<size_t>(all[at])]);
 }
@@ -429,7 +409,7 @@ void Domain::gather_histories(std::vector<PairHistory>& history) const {
       b.put(e.force, 3);
     }
   }
-  const std::vector<char> all = gather_all_ranks(b.data, MPI_BYTE, false, rank_, size_);
+  const std::vector<char> all = mpi::gather_ranks(b.data, false);
   if (!root()) return;
   history.clear();
   Reader rd{all.data(), all.data() + all.size()};

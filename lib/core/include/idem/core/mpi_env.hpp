@@ -3,6 +3,8 @@
 // plain serial run never pays for, or depends on, MPI start-up.
 #pragma once
 
+#include <vector>
+
 namespace idem::mpi {
 
 // True when the launcher environment says this process is one of several MPI ranks.
@@ -31,5 +33,10 @@ class Environment {
   int rank_ = 0;
   int size_ = 1;
 };
+
+// Every rank's `mine` concatenated in rank order (MPI_COMM_WORLD, MPI initialised; collective):
+// on every rank (`everywhere`) or on rank 0 only (the others get an empty vector).
+std::vector<double> gather_ranks(const std::vector<double>& mine, bool everywhere);
+std::vector<char> gather_ranks(const std::vector<char>& mine, bool everywhere);
 
 }  // namespace idem::mpi
