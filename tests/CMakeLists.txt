@@ -67,6 +67,7 @@ set_tests_properties(mpi.poisson PROPERTIES LABELS "unit;mpi" TIMEOUT 300
 set_tests_properties(cli.fluid_xdmf PROPERTIES SKIP_RETURN_CODE 77)
 idem_unit_test(test_levelset_shapes SOURCES unit/levelset/test_mass_properties.cpp unit/levelset/test_nodes.cpp
                unit/levelset/test_morphology.cpp unit/levelset/test_grain_files.cpp unit/levelset/test_edt_build.cpp
+               unit/levelset/test_real_grains.cpp
                DEPENDS idem::levelset)
 idem_cli_test(edt_build)
 idem_cli_test(edt_build_threads LABELS slow)
@@ -76,7 +77,7 @@ idem_unit_test(test_analysis SOURCES unit/analysis/test_fit.cpp unit/analysis/te
 idem_cli_test(analyze)
 idem_cli_test(analyze_paraview)
 set_tests_properties(cli.analyze_paraview PROPERTIES SKIP_RETURN_CODE 77)
-idem_unit_test(test_assembly SOURCES unit/assembly/test_column.cpp DEPENDS idem::assembly idem::dem)
+idem_unit_test(test_assembly SOURCES unit/assembly/test_column.cpp unit/assembly/test_selection.cpp DEPENDS idem::assembly idem::dem)
 idem_unit_test(test_assembly_slow SOURCES unit/assembly/test_column_slow.cpp DEPENDS idem::assembly LABELS slow)
 idem_unit_test(test_coupling SOURCES unit/coupling/test_solid_fraction.cpp unit/coupling/test_rigid_velocity.cpp
                unit/coupling/test_hydrodynamic_force.cpp unit/coupling/test_coupled_step.cpp DEPENDS idem::coupling)

@@ -7,26 +7,6 @@
 
 namespace idem::assembly {
 
-levelset::GrainShape scale_shape(const levelset::GrainShape& g, double f) {
-  levelset::GrainShape s = g;
-  std::vector<float> v = g.phi.values();
-  for (float& x : v) x = static_cast<float>(x * f);
-  s.phi = levelset::Grid(g.phi.origin() * f, g.phi.spacing() * f, g.phi.dims(), std::move(v), g.phi.band() * f);
-  for (auto& p : s.nodes.position) p *= f;
-  for (auto& a : s.nodes.area) a *= f * f;
-  s.volume = g.volume * f * f * f;
-  s.mask_volume = g.mask_volume * f * f * f;
-  s.centroid = g.centroid * f;
-  s.principal_inertia = g.principal_inertia * std::pow(f, 5);
-  s.axes = g.axes * f;
-  s.equivalent_diameter = g.equivalent_diameter * f;
-  s.node_spacing = g.node_spacing * f;
-  s.morphology.surface_area *= f * f;
-  s.morphology.inscribed_radius *= f;
-  s.morphology.inscribed_centre *= f;
-  return s;
-}
-
 levelset::GrainShape morph_toward_sphere(const levelset::GrainShape& g, double t, levelset::ShapeOptions options) {
   if (!(t >= 0 && t <= 1)) throw NumericalError(cat("morph_toward_sphere: blend ", t, " is outside [0, 1]"));
   const double R = std::cbrt(3.0 * g.volume / (4.0 * M_PI));

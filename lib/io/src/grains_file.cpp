@@ -53,6 +53,12 @@ void GrainTable::check(const std::string& where) const {
   optional_rows(inscribed_radius, n, where, "inscribed_radius");
   optional_rows(voxel_count, n, where, "voxel_count");
   optional_rows(touches_edge, n, where, "touches_edge");
+  optional_rows(level_set_spacing, n, where, "level_set_spacing");
+  optional_rows(resample_factor, n, where, "resample_factor");
+  optional_rows(volume_shift, n, where, "volume_shift");
+  if (skipped_voxel_count.size() != skipped_id.size() || skipped_reason.size() != skipped_id.size())
+    throw SchemaError(cat(where, ": /skipped has ", skipped_id.size(), " ids, ", skipped_voxel_count.size(),
+                          " voxel counts and ", skipped_reason.size(), " reasons"));
   if (node_offset.size() != n + 1)
     throw SchemaError(cat(where, ": /nodes/offset has ", node_offset.size(), " entries, expected ", n + 1));
   if (node_offset.front() != 0) throw SchemaError(cat(where, ": /nodes/offset must start at 0"));
@@ -99,6 +105,19 @@ void write_grain_table(const h5::Group& root, const GrainTable& t, const std::st
     g.set_attr("description", "1 where the grain reaches the scan's boundary (its shape is cut there)",
                "touches_edge");
   }
+  if (!t.level_set_spacing.empty()) g.write("level_set_spacing", t.level_set_spacing, {"m"});
+  if (!t.resample_factor.empty()) {
+    g.write("resample_factor", t.resample_factor, {"1"});
+    g.set_attr("description", "level-set voxel edge / the scan's smallest voxel edge (1: built at the scan's resolution)",
+               "resample_factor");
+  }
+  if (!t.volume_shift.empty()) {
+    g.write("volume_shift", t.volume_shift, {"m"});
+    g.set_attr("description",
+               "constant added to phi so that the smoothed level set encloses the grain's voxel volume "
+               "(> 0 moves the surface inwards; 0 when edt_build.preserve_volume is off)",
+               "volume_shift");
+  }
   h5::Group nodes = root.require_group(nodes_group);
   nodes.write("offset", t.node_offset);
   nodes.write("position", t.node_position, {"m", 4});
@@ -125,6 +144,11 @@ h5::File create_grains_file(const std::string& path, const GrainTable& t, const 
                 "body: origin at the centre of mass, axes along the principal axes (x: smallest moment, "
                 "longest axis a; z: largest moment); x_lab = centroid + R(orientation) x_body");
   write_grain_table(root, t, "grains", "nodes");
+  h5::Group skipped = root.require_group("skipped");
+  skipped.write("id", t.skipped_id);
+  skipped.write("voxel_count", t.skipped_voxel_count, {"1"});
+  skipped.write_strings("reason", t.skipped_reason);
+  skipped.set_attr("description", "labels of labels.h5 that were not built into grains, and why");
   return f;
 }
 
@@ -151,6 +175,9 @@ GrainTable read_grain_table(const h5::Group& root, const std::string& table_grou
   if (g.has("inscribed_radius")) t.inscribed_radius = g.read<double>("inscribed_radius", nullptr, 1);
   if (g.has("voxel_count")) t.voxel_count = g.read<std::uint64_t>("voxel_count", nullptr, 1);
   if (g.has("touches_edge")) t.touches_edge = g.read<std::uint8_t>("touches_edge", nullptr, 1);
+  if (g.has("level_set_spacing")) t.level_set_spacing = g.read<double>("level_set_spacing", nullptr, 1);
+  if (g.has("resample_factor")) t.resample_factor = g.read<double>("resample_factor", nullptr, 1);
+  if (g.has("volume_shift")) t.volume_shift = g.read<double>("volume_shift", nullptr, 1);
   const h5::Group nodes = root.group(nodes_group);
   t.node_offset = nodes.read<std::uint64_t>("offset", nullptr, 1);
   t.node_position = nodes.read_rows<double, 3>("position");
@@ -166,6 +193,12 @@ GrainTable read_grains(const std::string& path, h5::FileInfo* info) {
   const h5::Group& root = f.root();
   if (info) *info = f.read_info();
   GrainTable t = read_grain_table(root, "grains", "nodes", path);
+  if (root.has("skipped")) {
+    const h5::Group sk = root.group("skipped");
+    t.skipped_id = sk.read<std::uint32_t>("id", nullptr, 1);
+    t.skipped_voxel_count = sk.read<std::uint64_t>("voxel_count", nullptr, 1);
+    t.skipped_reason = sk.read_strings("reason");
+  }
   t.check(path);
   return t;
 }

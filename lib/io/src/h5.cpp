@@ -197,6 +197,36 @@ void Appendable::append_raw(hid_t type, const void* data, hsize_t count) {
   rows_ += count;
 }
 
+void Group::write_strings(const std::string& name, const std::vector<std::string>& values) const {
+  std::vector<const char*> p;
+  p.reserve(values.size());
+  for (const auto& v : values) p.push_back(v.c_str());
+  Id type = vlen_string_type();
+  write_raw(name, type.get(), p.data(), {p.size()}, {});
+}
+
+std::vector<std::string> Group::read_strings(const std::string& name) const {
+  Id ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) throw SchemaError(cat(where(name), ": missing dataset"));
+  Id ftype(H5Dget_type(ds.get()), H5Tclose);
+  if (H5Tget_class(ftype.get()) != H5T_STRING || !H5Tis_variable_str(ftype.get()))
+    throw SchemaError(cat(where(name), ": expected variable-length strings"));
+  const std::vector<hsize_t> s = shape(name);
+  if (s.size() != 1) rank_mismatch(name, s, 1);
+  std::vector<char*> p(s[0], nullptr);
+  Id type = vlen_string_type();
+  if (!p.empty() && H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
+    throw IoError(cat("cannot read dataset ", where(name)));
+  std::vector<std::string> out;
+  out.reserve(p.size());
+  for (char* c : p) out.emplace_back(c ? c : "");
+  if (!p.empty()) {
+    Id space(H5Dget_space(ds.get()), H5Sclose);
+    H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, p.data());
+  }
+  return out;
+}
+
 void Group::read_raw(const std::string& name, hid_t type, void* data) const {
   Id ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
   if (!ds.valid()) throw SchemaError(cat(where(name), ": missing dataset"));

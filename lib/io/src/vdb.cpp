@@ -22,6 +22,10 @@ namespace {
 
 constexpr const char* kDimsKey = "idem_dense_dims";
 constexpr const char* kIdKey = "idem_grain_id";
+constexpr const char* kUnitKey = "unit";
+constexpr const char* kVoxelUnit = "voxel";
+constexpr const char* kSpacingKey = "idem_spacing";
+constexpr const char* kOriginKey = "idem_origin";
 
 void initialize_once() {
   static std::once_flag flag;
@@ -33,25 +37,30 @@ openvdb::FloatGrid::Ptr to_vdb(const DenseLevelSet& g, double half_width) {
   if (nx < 1 || ny < 1 || nz < 1 || g.values.size() != static_cast<size_t>(nx) * ny * nz)
     throw SchemaError(cat("level set '", g.name, "': ", g.values.size(), " values for ", nx, "x", ny, "x", nz,
                           " nodes"));
-  if (!(g.spacing > 0)) throw SchemaError(cat("level set '", g.name, "': spacing must be > 0"));
-  const float background = static_cast<float>(half_width * g.spacing);
+  if (!(g.spacing > 0) || !std::isfinite(g.spacing))
+    throw SchemaError(cat("level set '", g.name, "': spacing must be > 0, got ", g.spacing));
+  // In voxel units: index space is world space up to a translation, and phi is in voxels.
+  const double inv_h = 1.0 / g.spacing;
+  const float background = static_cast<float>(half_width);
   openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(background);
-  openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(g.spacing);
-  xform->postTranslate(openvdb::Vec3d(g.origin[0], g.origin[1], g.origin[2]));
+  openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(1.0);
+  xform->postTranslate(openvdb::Vec3d(g.origin[0] * inv_h, g.origin[1] * inv_h, g.origin[2] * inv_h));
   grid->setTransform(xform);
   grid->setGridClass(openvdb::GRID_LEVEL_SET);
   grid->setName(g.name);
   grid->insertMeta(kDimsKey, openvdb::Vec3IMetadata(openvdb::Vec3i(nx, ny, nz)));
   grid->insertMeta(kIdKey, openvdb::Int64Metadata(static_cast<std::int64_t>(g.grain_id)));
-  grid->insertMeta("unit", openvdb::StringMetadata("m"));
+  grid->insertMeta(kUnitKey, openvdb::StringMetadata(kVoxelUnit));
+  grid->insertMeta(kSpacingKey, openvdb::DoubleMetadata(g.spacing));
+  grid->insertMeta(kOriginKey, openvdb::Vec3DMetadata(openvdb::Vec3d(g.origin[0], g.origin[1], g.origin[2])));
   auto acc = grid->getAccessor();
   size_t n = 0;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i, ++n) {
-        const float v = g.values[n];
+        const float v = static_cast<float>(g.values[n] * inv_h);
         if (!std::isfinite(v))
-          throw NumericalError(cat("level set '", g.name, "': value at node (", i, ", ", j, ", ", k, ") is ", v));
+          throw NumericalError(cat("level set '", g.name, "': value at node (", i, ", ", j, ", ", k, ") is ", g.values[n]));
         if (std::abs(v) < background) acc.setValue(openvdb::Coord(i, j, k), v);
       }
   // Inactive voxels and tiles take ±background by the sign of their neighbours (inside -).
@@ -96,13 +105,29 @@ DenseLevelSet to_dense(const std::string& path, const openvdb::GridBase::Ptr& ba
   const openvdb::Vec3d ex = xf.indexToWorld(openvdb::Vec3d(1, 0, 0)) - o;
   const openvdb::Vec3d ey = xf.indexToWorld(openvdb::Vec3d(0, 1, 0)) - o;
   const openvdb::Vec3d ez = xf.indexToWorld(openvdb::Vec3d(0, 0, 1)) - o;
-  const double h = ex.length();
-  const double tol = 1e-9 * h;
-  if (!xf.isLinear() || !(h > 0) || std::abs(ex[1]) > tol || std::abs(ex[2]) > tol || std::abs(ey[0]) > tol ||
-      std::abs(ey[2]) > tol || std::abs(ez[0]) > tol || std::abs(ez[1]) > tol || std::abs(ey[1] - h) > tol ||
-      std::abs(ez[2] - h) > tol || std::abs(ex[0] - h) > tol)
+  const double hw = ex.length();  // world units per index step
+  const double tol = 1e-9 * hw;
+  if (!xf.isLinear() || !(hw > 0) || std::abs(ex[1]) > tol || std::abs(ex[2]) > tol || std::abs(ey[0]) > tol ||
+      std::abs(ey[2]) > tol || std::abs(ez[0]) > tol || std::abs(ez[1]) > tol || std::abs(ey[1] - hw) > tol ||
+      std::abs(ez[2] - hw) > tol || std::abs(ex[0] - hw) > tol)
     throw SchemaError(cat(path, ": grid '", grid->getName(),
                           "' has a transform that is not a uniform scale plus a translation"));
+  // idem's files store phi in voxels (unit "voxel", the spacing in m as idem_spacing); files
+  // without that metadata (older idem files, other tools) are taken to be in metres.
+  auto unit = grid->getMetadata<openvdb::StringMetadata>(kUnitKey);
+  const bool voxel_units = unit && unit->value() == kVoxelUnit;
+  double h = hw, value_scale = 1;  // m per index step; m per stored value unit
+  openvdb::Vec3d origin_m = o;     // m, world position of index (0, 0, 0)
+  if (voxel_units) {
+    auto sp = grid->getMetadata<openvdb::DoubleMetadata>(kSpacingKey);
+    if (!sp || !(sp->value() > 0) || !std::isfinite(sp->value()))
+      throw SchemaError(cat(path, ": grid '", grid->getName(), "' is in voxel units but has no valid '", kSpacingKey,
+                            "' (the voxel size in m)"));
+    h = sp->value();
+    value_scale = h / hw;
+    auto om = grid->getMetadata<openvdb::Vec3DMetadata>(kOriginKey);
+    origin_m = om ? om->value() : o * value_scale;
+  }
   openvdb::Coord lo(0, 0, 0), dims;
   auto meta = grid->getMetadata<openvdb::Vec3IMetadata>(kDimsKey);
   if (meta) {
@@ -120,17 +145,18 @@ DenseLevelSet to_dense(const std::string& path, const openvdb::GridBase::Ptr& ba
   DenseLevelSet out;
   out.name = grid->getName();
   out.spacing = h;
-  const openvdb::Vec3d wo = xf.indexToWorld(lo);
+  const openvdb::Vec3d wo = origin_m + h * openvdb::Vec3d(lo[0], lo[1], lo[2]);
   out.origin = {wo[0], wo[1], wo[2]};
   out.dims = {dims[0], dims[1], dims[2]};
-  out.band = std::abs(grid->background());
+  out.band = std::abs(grid->background()) * value_scale;
   if (auto id = grid->getMetadata<openvdb::Int64Metadata>(kIdKey)) out.grain_id = static_cast<std::uint32_t>(id->value());
   out.values.resize(static_cast<size_t>(dims[0]) * dims[1] * dims[2]);
   auto acc = grid->getConstAccessor();
   size_t n = 0;
   for (int k = 0; k < dims[2]; ++k)
     for (int j = 0; j < dims[1]; ++j)
-      for (int i = 0; i < dims[0]; ++i) out.values[n++] = acc.getValue(lo.offsetBy(i, j, k));
+      for (int i = 0; i < dims[0]; ++i)
+        out.values[n++] = static_cast<float>(acc.getValue(lo.offsetBy(i, j, k)) * value_scale);
   return out;
 }
 

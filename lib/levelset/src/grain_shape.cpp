@@ -42,6 +42,8 @@ void ShapeOptions::check() const {
   require(node_spacing_length >= 0, "node_spacing_length", node_spacing_length, ">= 0 m");
   require(heaviside_width >= 0.5 && heaviside_width <= 4, "heaviside_width", heaviside_width, "[0.5, 4] spacings");
   require(band >= 1 && band <= 20, "band", band, "[1, 20] spacings");
+  require(max_voxels_per_diameter == 0 || (max_voxels_per_diameter >= 8 && max_voxels_per_diameter <= 1000),
+          "max_voxels_per_diameter", max_voxels_per_diameter, "0 (off) or [8, 1000] voxels");
   require(curvature_scale >= 0 && curvature_scale <= 1, "curvature_scale", curvature_scale,
           "[0, 1] inscribed radii");
   require(nodes.samples_per_node >= 8 && nodes.samples_per_node <= 1000, "samples_per_node", nodes.samples_per_node,
@@ -51,11 +53,12 @@ void ShapeOptions::check() const {
   require(nodes.newton_steps >= 1 && nodes.newton_steps <= 50, "newton_steps", nodes.newton_steps, "[1, 50]");
 }
 
-GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s, const ShapeOptions& opt,
-                       const Eigen::Vector3d& mask_origin) {
-  opt.check();
-  if (!(s[0] > 0 && s[1] > 0 && s[2] > 0))
-    throw SchemaError(cat("voxel size must be > 0 along z, y, x; got ", s[0], ", ", s[1], ", ", s[2]));
+namespace {
+
+// build_shape on a grid whose smallest voxel edge is 1 (voxel units): every length below is in
+// voxels, so the result does not depend on the physical voxel size.
+GrainShape build_shape_voxels(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s, const ShapeOptions& opt,
+                              const Eigen::Vector3d& mask_origin) {
   // 1. Bounding box and padding.
   long lo[3] = {std::numeric_limits<long>::max(), std::numeric_limits<long>::max(), std::numeric_limits<long>::max()};
   long hi[3] = {-1, -1, -1};
@@ -161,6 +164,7 @@ GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double
     if (opt.preserve_volume) {
       const double c = volume_preserving_shift(field_of(tmp), eps, target, 4 * sigma + 4 * h,
                                                opt.second_order_mass);
+      out.volume_shift = c;
       values = tmp.release_values();
       for (float& v : values) v = static_cast<float>(v + c);
       tmp = Grid(origin, h, dims, std::move(values));
@@ -228,6 +232,112 @@ GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double
   out.curvature.kappa = std::move(r.kappa);
   out.curvature.corner_of = std::move(r.corner_of);
   out.curvature.corners = r.corners;
+  return out;
+}
+
+// The mask box-filtered onto cubic voxels of edge `H` (in the mask's voxel units, H > 1): each
+// fine voxel goes to the coarse voxel that holds its centre, and a coarse voxel is inside when
+// at least half of the fine voxels it holds are. Coarse voxel (Z, Y, X) is centred at
+// ((X + ½)H, (Y + ½)H, (Z + ½)H) from the mask's corner, as the fine voxels are.
+Array3<std::uint8_t> resample_mask(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s, double H) {
+  const size_t n[3] = {mask.nz(), mask.ny(), mask.nx()};
+  std::array<std::vector<int>, 3> to;        // fine index -> coarse index, per axis (z, y, x)
+  std::array<std::vector<double>, 3> per;    // fine voxels per coarse index, per axis
+  size_t m[3];
+  for (int a = 0; a < 3; ++a) {
+    m[a] = std::max<size_t>(1, static_cast<size_t>(std::ceil(n[a] * s[a] / H)));
+    to[a].resize(n[a]);
+    per[a].assign(m[a], 0);
+    for (size_t i = 0; i < n[a]; ++i) {
+      to[a][i] = std::min(static_cast<int>(m[a]) - 1, static_cast<int>(std::floor((i + 0.5) * s[a] / H)));
+      per[a][to[a][i]] += 1;
+    }
+  }
+  std::vector<std::uint32_t> count(m[0] * m[1] * m[2], 0);
+  for (size_t z = 0; z < n[0]; ++z)
+    for (size_t y = 0; y < n[1]; ++y) {
+      const std::uint8_t* row = mask.data() + mask.index(z, y, 0);
+      std::uint32_t* out = count.data() + (static_cast<size_t>(to[0][z]) * m[1] + to[1][y]) * m[2];
+      for (size_t x = 0; x < n[2]; ++x)
+        if (row[x]) ++out[to[2][x]];
+    }
+  Array3<std::uint8_t> coarse(m[0], m[1], m[2], 0);
+  for (size_t Z = 0; Z < m[0]; ++Z)
+    for (size_t Y = 0; Y < m[1]; ++Y)
+      for (size_t X = 0; X < m[2]; ++X) {
+        const double cells = per[0][Z] * per[1][Y] * per[2][X];
+        coarse(Z, Y, X) = cells > 0 && 2.0 * count[(Z * m[1] + Y) * m[2] + X] >= cells ? 1 : 0;
+      }
+  return coarse;
+}
+
+}  // namespace
+
+GrainShape scale_shape(const GrainShape& g, double f) {
+  if (!(f > 0) || !std::isfinite(f)) throw NumericalError(cat("scale_shape: factor ", f, " must be > 0"));
+  GrainShape s = g;
+  std::vector<float> v = g.phi.values();
+  for (float& x : v) x = static_cast<float>(x * f);
+  if (!g.phi.empty())
+    s.phi = Grid(g.phi.origin() * f, g.phi.spacing() * f, g.phi.dims(), std::move(v), g.phi.band() * f);
+  for (auto& p : s.nodes.position) p *= f;
+  for (auto& a : s.nodes.area) a *= f * f;
+  s.volume = g.volume * f * f * f;
+  s.mask_volume = g.mask_volume * f * f * f;
+  s.volume_shift = g.volume_shift * f;
+  s.centroid = g.centroid * f;
+  s.principal_inertia = g.principal_inertia * std::pow(f, 5);
+  s.axes = g.axes * f;
+  s.equivalent_diameter = g.equivalent_diameter * f;
+  s.node_spacing = g.node_spacing * f;
+  s.morphology.surface_area *= f * f;
+  s.morphology.inscribed_radius *= f;
+  s.morphology.inscribed_centre *= f;
+  for (auto& p : s.curvature.points) p *= f;
+  for (auto& k : s.curvature.kappa) k /= f;
+  return s;
+}
+
+double mask_voxels_per_diameter(std::uint64_t voxels, const std::array<double, 3>& s) {
+  const double hmin = std::min({s[0], s[1], s[2]});
+  return std::cbrt(6.0 * static_cast<double>(voxels) * (s[0] / hmin) * (s[1] / hmin) * (s[2] / hmin) / kPi);
+}
+
+GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s, const ShapeOptions& opt,
+                       const Eigen::Vector3d& mask_origin) {
+  opt.check();
+  if (!(s[0] > 0 && s[1] > 0 && s[2] > 0) || !std::isfinite(s[0] * s[1] * s[2]))
+    throw SchemaError(cat("voxel size must be > 0 along z, y, x; got ", s[0], ", ", s[1], ", ", s[2]));
+  std::uint64_t count = 0;
+  for (size_t i = 0; i < mask.size(); ++i) count += mask.data()[i] != 0;
+  if (count == 0) throw NumericalError("build_shape: the mask is empty");
+  // Every grid algorithm runs in voxel units of the grid it works on; the physical scale (the
+  // smallest voxel edge, or the resampled edge) is applied once, at the end.
+  const double hmin = std::min({s[0], s[1], s[2]});
+  const double vpd = mask_voxels_per_diameter(count, s);
+  ShapeOptions o = opt;
+  const double mask_volume = static_cast<double>(count) * s[0] * s[1] * s[2];
+  if (o.target_volume == 0) o.target_volume = mask_volume;
+  GrainShape out;
+  if (opt.max_voxels_per_diameter > 0 && vpd > opt.max_voxels_per_diameter) {
+    // 0. Resolution control: a large grain is box-filtered onto cubic voxels that give it
+    // max_voxels_per_diameter across, so its cost is bounded; its volume stays the fine mask's.
+    const double H = vpd / opt.max_voxels_per_diameter;  // in units of hmin
+    const std::array<double, 3> sv = {s[0] / hmin, s[1] / hmin, s[2] / hmin};
+    const Array3<std::uint8_t> coarse = resample_mask(mask, sv, H);
+    const double unit = H * hmin;  // m per coarse voxel
+    o.target_volume /= unit * unit * unit;
+    o.node_spacing_length /= unit;
+    out = scale_shape(build_shape_voxels(coarse, {1.0, 1.0, 1.0}, o, mask_origin / unit), unit);
+    out.resample_factor = H;
+  } else {
+    o.target_volume /= hmin * hmin * hmin;
+    o.node_spacing_length /= hmin;
+    out = scale_shape(build_shape_voxels(mask, {s[0] / hmin, s[1] / hmin, s[2] / hmin}, o, mask_origin / hmin), hmin);
+    out.resample_factor = 1;
+  }
+  out.mask_volume = mask_volume;
+  out.mask_voxels_per_diameter = vpd;
   return out;
 }
 

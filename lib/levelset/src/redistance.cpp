@@ -14,10 +14,17 @@
 
 namespace idem::levelset {
 
-void redistance(Array3<float>& phi, double h, double exterior_band) {
+void redistance(Array3<float>& phi, double spacing, double exterior_band) {
   static std::once_flag init;
   std::call_once(init, [] { openvdb::initialize(); });
-  if (!(h > 0) || !(exterior_band > 0)) throw NumericalError(cat("redistance: spacing ", h, ", band ", exterior_band));
+  if (!(spacing > 0) || !std::isfinite(spacing) || !(exterior_band > 0))
+    throw NumericalError(cat("redistance: spacing ", spacing, ", band ", exterior_band));
+  // OpenVDB works in voxels: φ is taken to voxel units here and back to the caller's at the end,
+  // so that the result does not depend on the physical voxel size (and OpenVDB's transforms,
+  // which refuse scales below ~14 µm in metres, are never asked for one).
+  const double h = 1.0;
+  const float to_voxels = static_cast<float>(1.0 / spacing);
+  for (size_t i = 0; i < phi.size(); ++i) phi.data()[i] *= to_voxels;
   const int nz = static_cast<int>(phi.nz()), ny = static_cast<int>(phi.ny()), nx = static_cast<int>(phi.nx());
   // A narrow band around the zero crossings is active (neighbouring values differ by at most
   // √3 h, so 2.5 h holds both sides of every crossing); the inactive inside is flood-filled with
@@ -66,6 +73,8 @@ void redistance(Array3<float>& phi, double h, double exterior_band) {
         ++changed;
       }
   if (changed == 0) throw NumericalError("redistance: the rebuilt level set is empty");
+  const float to_caller = static_cast<float>(spacing);
+  for (size_t i = 0; i < phi.size(); ++i) phi.data()[i] *= to_caller;
 }
 
 }  // namespace idem::levelset

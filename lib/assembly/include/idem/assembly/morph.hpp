@@ -18,8 +18,7 @@
 
 namespace idem::assembly {
 
-// A grain scaled by `factor` (lengths ×factor; volume ×factor³, inertia ×factor⁵, node areas ×factor²).
-levelset::GrainShape scale_shape(const levelset::GrainShape& grain, double factor);
+// Scaling a grain is levelset::scale_shape (grain_shape.hpp).
 
 // Member `t` of the grain's series, in the grain's body frame: the result's `centroid` and
 // `orientation` place its own principal frame in the grain's body frame (both ≈ identity).

@@ -35,11 +35,20 @@ struct GrainTable {
   std::vector<double> inscribed_radius;                   // m, radius of the largest inscribed sphere
   std::vector<std::uint64_t> voxel_count;                 // voxels of the label
   std::vector<std::uint8_t> touches_edge;                 // 1 if the grain is cut by the scan's boundary
+  std::vector<double> level_set_spacing;                  // m, node spacing of the grain's level set
+  std::vector<double> resample_factor;                    // level-set voxel / scan voxel (1: built at the scan's)
+  std::vector<double> volume_shift;                       // m, constant added to φ to keep the voxel volume
   // Surface nodes, body frame: grain i owns rows node_offset[i] .. node_offset[i+1]-1.
   std::vector<std::uint64_t> node_offset;                 // size rows + 1
   std::vector<std::array<double, 3>> node_position;       // m
   std::vector<std::array<double, 3>> node_normal;         // outward unit normal
   std::vector<double> node_area;                          // m², the surface share of each node
+
+  // Labels that were not built (grains.h5 /skipped): the size rules' rejects and the grains
+  // whose build failed, with a short reason each.
+  std::vector<std::uint32_t> skipped_id;
+  std::vector<std::uint64_t> skipped_voxel_count;
+  std::vector<std::string> skipped_reason;
 
   std::size_t size() const { return id.size(); }
   // Resizes every per-grain column to n rows (nodes are left alone).

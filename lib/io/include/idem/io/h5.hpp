@@ -128,6 +128,10 @@ class Group {
 
   // Reads a whole dataset, converting to T. SchemaError if missing or if `rank` (when >= 0)
   // or the trailing `width` (when > 0) do not match.
+  // A 1-D dataset of variable-length UTF-8 strings, and reading one back.
+  void write_strings(const std::string& name, const std::vector<std::string>& values) const;
+  std::vector<std::string> read_strings(const std::string& name) const;
+
   template <class T>
   std::vector<T> read(const std::string& name, std::vector<hsize_t>* shape_out = nullptr,
                       int rank = -1) const {

@@ -1,12 +1,17 @@
 // grains.vdb: the grains' level sets as OpenVDB narrow-band FloatGrids (../shared/DESIGN.md §3).
 //
-// One grid per grain, named "grain_<id>", class GRID_LEVEL_SET, negative inside, values in metres.
-// Its transform is linear with voxel size = the level set's spacing, translated so that index
-// (i, j, k) sits at world position origin + spacing·(i, j, k): the world space of every grid is
-// the grain's body (principal) frame, in metres. Only the narrow band |φ| < half-width is stored
-// (active voxels); inactive values are ±background (= the half-width) after a signed flood fill,
-// so the sign stays right everywhere. The dense box the grid came from is kept as metadata
-// ("idem_dense_dims"), so that reading gives back the same nodes.
+// One grid per grain, named "grain_<id>", class GRID_LEVEL_SET, negative inside. The file works
+// in OpenVDB's own units, voxels: each grid's transform is a unit scale plus a translation (index
+// (i, j, k) at world position origin/spacing + (i, j, k)), its values are φ in voxels, and its
+// metadata give the physical scale: "unit" = "voxel", "idem_spacing" (double, m per voxel) and
+// "idem_origin" (Vec3d, m, the body-frame position of index (0, 0, 0)). The body (principal)
+// frame in metres is therefore world × idem_spacing. (A transform in metres would fail for voxels
+// below about 14 µm: OpenVDB refuses scale maps whose determinant is below its tolerance.)
+// Grids without "unit" = "voxel" (older idem files, other tools' files) are read as metres.
+// Only the narrow band |φ| < half-width is stored (active voxels); inactive values are
+// ±background (= the half-width, voxels) after a signed flood fill, so the sign stays right
+// everywhere. The dense box the grid came from is kept as metadata ("idem_dense_dims"), so that
+// reading gives back the same nodes. DenseLevelSet, in memory, is in metres.
 //
 // This header is plain data: OpenVDB's own headers stay in vdb.cpp. levelset::Grid converts from
 // and to DenseLevelSet (idem/levelset/grain_io.hpp). openvdb::initialize() is called once, on

@@ -1,6 +1,13 @@
 // A grain's shape for the DEM, from a binary mask (paper §2.1): the whole edt-build pipeline for
 // one grain, also used in-process for the DEM's scene primitives (sphere, ellipsoid, box).
 //
+//  0. units and resolution: every step below runs in voxel units (lengths in voxels of the grid
+//     it works on, the smallest voxel edge = 1), and the physical scale is applied once to the
+//     result (scale_shape), so any voxel size from 0.1 µm to 1 mm gives the same grain in voxel
+//     units. A mask more than `max_voxels_per_diameter` voxels across its equivalent diameter is
+//     first box-filtered onto cubic voxels that give it that many (a coarse voxel is inside when
+//     half its fine voxels are), and its target volume stays the fine mask's: the cost of a grain
+//     is then bounded whatever its size, and anisotropic voxels become cubic;
 //  1. pad the mask with background so that the band and the smoothing kernel fit;
 //  2. exact signed EDT, negative inside, in metres (idem/image/edt.hpp: zero level half a voxel
 //     beyond the inside voxel centres; anisotropic voxels);
@@ -50,6 +57,9 @@ struct ShapeOptions {
   bool preserve_volume = true;   // shift φ so that it encloses the mask's volume (step 6)
   double target_volume = 0;      // m³, the volume to preserve; 0: the mask's (voxel count × voxel volume)
   double band = 3.0;             // narrow-band half-width, grid spacings (grid margin, VDB band)
+  // Resolution control (step 0): a mask more than this many voxels across its equivalent
+  // diameter is first box-filtered onto cubic voxels that give it exactly this many; 0: never.
+  double max_voxels_per_diameter = 0;
   // Roundness: curvatures are measured on φ smoothed to σc = curvature_scale · r_in (at least
   // 1.5 voxels), a fixed fraction of the grain, so that the voxel staircase averages out the same
   // way at any resolution (morphology.hpp).
@@ -72,10 +82,20 @@ struct GrainShape {
   double equivalent_diameter = 0;  // m, (6V/π)^(1/3)
   double node_spacing = 0;         // m, the spacing the nodes were placed for
   double mask_volume = 0;          // m³, voxel count × voxel volume
+  double mask_voxels_per_diameter = 0;  // the mask's equivalent diameter in its smallest voxel edges
+  double resample_factor = 1;      // coarse voxel edge / smallest mask voxel edge (1: not resampled)
+  double volume_shift = 0;         // m, constant added to φ by the volume preservation (> 0 moves the surface in)
   double residual_product_of_inertia = 0;  // max |I_ij| (i ≠ j) / trace I on the body grid (≈ 0)
   Morphology morphology;
   CurvatureSamples curvature;      // build_shape's surface samples and corners (memory only)
 };
+
+// The shape scaled by `factor` about the body origin: lengths × f, areas × f², volume × f³,
+// inertia × f⁵, curvatures ÷ f; dimensionless measures unchanged.
+GrainShape scale_shape(const GrainShape& shape, double factor);
+
+// Equivalent diameter of `voxels` mask voxels of edges s (z, y, x), in units of the smallest edge.
+double mask_voxels_per_diameter(std::uint64_t voxels, const std::array<double, 3>& spacing_zyx);
 
 // Builds the shape of the grain marked non-zero in `mask` ([z][y][x], voxels of spacing_zyx m).
 // `mask_origin` (m, x y z) shifts the mask frame (edt-build passes the crop's corner). The mask

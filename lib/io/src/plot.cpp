@@ -1,4 +1,4 @@
-#include "plot.hpp"
+#include "idem/io/plot.hpp"
 
 #include <plplot/plplot.h>
 
@@ -10,7 +10,7 @@
 #include "idem/core/log.hpp"
 #include "idem/core/strings.hpp"
 
-namespace idem::analysis::plot {
+namespace idem::io::plot {
 
 namespace {
 
@@ -128,7 +128,7 @@ void Figure::panel(const Panel& p) {
   plwind(p.x.lo, p.x.hi, p.y.lo, p.y.hi);
   plcol0(kBlack);
   plwidth(1.0);
-  plbox("bcnst", p.xtick, 0, p.ynumbers ? "bcnstv" : "bcst", p.ytick, 0);
+  plbox(p.xlog ? "bcnstl" : "bcnst", p.xtick, 0, p.ynumbers ? "bcnstv" : "bcst", p.ytick, 0);
   plmtex("b", 2.8, 0.5, 0.5, p.xlabel.c_str());
   if (!p.ylabel.empty()) plmtex("l", p.ynumbers ? 5.2 : 1.2, 0.5, 0.5, p.ylabel.c_str());
   if (!p.title.empty()) {
@@ -305,4 +305,4 @@ void Figure::finish() {
   out_->commit();
 }
 
-}  // namespace idem::analysis::plot
+}  // namespace idem::io::plot
