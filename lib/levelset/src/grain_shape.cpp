@@ -57,8 +57,12 @@ namespace {
 
 // build_shape on a grid whose smallest voxel edge is 1 (voxel units): every length below is in
 // voxels, so the result does not depend on the physical voxel size.
+// `exact` (optional): the shape's exact signed distance at a point of the mask frame (voxel
+// units); when given it replaces the EDT, the smoothing and the re-distancing (steps 2-3), so a
+// primitive keeps its nominal surface (the mask then only sets the crop).
+using DistanceFn = std::function<double(const Eigen::Vector3d&)>;
 GrainShape build_shape_voxels(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s, const ShapeOptions& opt,
-                              const Eigen::Vector3d& mask_origin) {
+                              const Eigen::Vector3d& mask_origin, const DistanceFn* exact = nullptr) {
   // 1. Bounding box and padding.
   long lo[3] = {std::numeric_limits<long>::max(), std::numeric_limits<long>::max(), std::numeric_limits<long>::max()};
   long hi[3] = {-1, -1, -1};
@@ -103,14 +107,27 @@ GrainShape build_shape_voxels(const Array3<std::uint8_t>& mask, const std::array
   const double target = opt.target_volume > 0 ? opt.target_volume : out.mask_volume;
 
   // 2-3. Signed distance, smoothed.
-  Array3<float> phi = image::signed_distance(crop, s);
-  gaussian_smooth(phi, s, sigma);
-  // The roundness's curvatures are measured on the smoothed EDT (phi_edt): its level surfaces
-  // are as smooth as the Gaussian made them, while the distance to the zero level's triangle
-  // mesh has the mesh's facets in its curvature (a level-set sphere at 20 voxels per diameter
-  // then shows spurious corners: roundness 0.95 instead of 1.00). Both have the same zero level.
-  const Array3<float> phi_edt = phi;
-  if (opt.redistance && hmax - hmin <= 1e-9 * hmax) redistance(phi, hmin, opt.band + 2);
+  Array3<float> phi;
+  Array3<float> phi_edt;
+  if (exact) {
+    phi = Array3<float>(n[0], n[1], n[2]);
+    for (size_t z = 0; z < n[0]; ++z)
+      for (size_t y = 0; y < n[1]; ++y)
+        for (size_t x = 0; x < n[2]; ++x)
+          phi(z, y, x) = static_cast<float>((*exact)(crop_origin + Eigen::Vector3d(x * s[2], y * s[1], z * s[0])));
+    // The roundness measures curvature on a field smoothed as a scanned grain's is.
+    phi_edt = phi;
+    gaussian_smooth(phi_edt, s, sigma);
+  } else {
+    phi = image::signed_distance(crop, s);
+    gaussian_smooth(phi, s, sigma);
+    // The roundness's curvatures are measured on the smoothed EDT (phi_edt): its level surfaces
+    // are as smooth as the Gaussian made them, while the distance to the zero level's triangle
+    // mesh has the mesh's facets in its curvature (a level-set sphere at 20 voxels per diameter
+    // then shows spurious corners: roundness 0.95 instead of 1.00). Both have the same zero level.
+    phi_edt = phi;
+    if (opt.redistance && hmax - hmin <= 1e-9 * hmax) redistance(phi, hmin, opt.band + 2);
+  }
   const SampledField lab = field_of(phi, s, crop_origin);
 
   // 4. Principal frame from the lab grid.
@@ -364,7 +381,7 @@ Array3<std::uint8_t> rasterize(const Eigen::Vector3d& half_size, double h, const
 
 GrainShape make_primitive(double d_eq, double volume, double vpd, double node_spacing, ShapeOptions options,
                           const Eigen::Vector3d& half_size, const std::function<bool(const Eigen::Vector3d&)>& inside,
-                          const char* what) {
+                          const char* what, const DistanceFn& distance = {}) {
   if (!(vpd >= 4 && vpd <= 1000))
     throw ConfigError(cat(what, ": voxels_per_diameter = ", vpd, " is out of range (allowed: [4, 1000])"));
   if (!(d_eq > 0)) throw ConfigError(cat(what, ": size must be > 0"));
@@ -373,7 +390,19 @@ GrainShape make_primitive(double d_eq, double volume, double vpd, double node_sp
   const double h = d_eq / vpd;
   Eigen::Vector3d mask_origin;
   const Array3<std::uint8_t> m = rasterize(half_size, h, Eigen::Vector3d::Zero(), inside, mask_origin);
-  return build_shape(m, {h, h, h}, options, mask_origin);
+  options.check();
+  if (!distance) return build_shape(m, {h, h, h}, options, mask_origin);
+  // The exact distance, in voxel units: the primitive keeps its nominal surface (no smoothing
+  // shrinkage, no volume shift of flat faces), and target_volume only corrects the Heaviside.
+  options.target_volume /= h * h * h;
+  options.node_spacing_length /= h;
+  const DistanceFn in_voxels = [&](const Eigen::Vector3d& q) { return distance(q * h) / h; };
+  GrainShape g = scale_shape(build_shape_voxels(m, {1.0, 1.0, 1.0}, options, mask_origin / h, &in_voxels), h);
+  std::uint64_t count = 0;
+  for (size_t i = 0; i < m.size(); ++i) count += m.data()[i] != 0;
+  g.mask_volume = static_cast<double>(count) * h * h * h;
+  g.mask_voxels_per_diameter = vpd;
+  return g;
 }
 
 }  // namespace
@@ -382,7 +411,8 @@ GrainShape make_sphere(double radius, double vpd, double node_spacing, ShapeOpti
   if (!(radius > 0)) throw ConfigError(cat("sphere: radius must be > 0, got ", radius));
   const double r2 = radius * radius;
   return make_primitive(2 * radius, 4.0 / 3.0 * kPi * r2 * radius, vpd, node_spacing, options, Eigen::Vector3d::Constant(radius),
-                        [r2](const Eigen::Vector3d& p) { return p.squaredNorm() < r2; }, "sphere");
+                        [r2](const Eigen::Vector3d& p) { return p.squaredNorm() < r2; }, "sphere",
+                        [radius](const Eigen::Vector3d& p) { return p.norm() - radius; });
 }
 
 GrainShape make_ellipsoid(const Eigen::Vector3d& e, double vpd, double node_spacing, ShapeOptions options) {
@@ -396,8 +426,14 @@ GrainShape make_ellipsoid(const Eigen::Vector3d& e, double vpd, double node_spac
 GrainShape make_box(const Eigen::Vector3d& e, double vpd, double node_spacing, ShapeOptions options) {
   if (!(e.minCoeff() > 0)) throw ConfigError("box: half_extents must be > 0");
   const double d_eq = std::cbrt(6 * 8 * e.prod() / kPi);
+  // The exact distance to a box: outside, the length of the excess over the half-extents; inside,
+  // minus the distance to the nearest face.
   return make_primitive(d_eq, 8 * e.prod(), vpd, node_spacing, options, e,
-                        [e](const Eigen::Vector3d& p) { return (p.cwiseAbs().array() < e.array()).all(); }, "box");
+                        [e](const Eigen::Vector3d& p) { return (p.cwiseAbs().array() < e.array()).all(); }, "box",
+                        [e](const Eigen::Vector3d& p) {
+                          const Eigen::Vector3d q = p.cwiseAbs() - e;
+                          return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+                        });
 }
 
 Array3<std::uint8_t> rasterize_ellipsoid(const Eigen::Vector3d& e, const Eigen::Matrix3d& R, double h,

@@ -228,3 +228,33 @@ TEST(RealGrains, SizePercentilesAreByVolume) {
   EXPECT_NEAR(sum.d50 / expected(0.5), 1.0, 1e-12);
   EXPECT_NEAR(sum.d90 / expected(0.9), 1.0, 1e-12);
 }
+
+// Primitives keep their nominal surface: a box of half-height 0.3 mm, sampled from its exact
+// distance, has φ = 0 on its faces to within 2 % of a voxel (1 µm at 20 voxels per diameter),
+// where the volume shift of a smoothed raster put them 8.9 µm (3 %) out. What remains is the
+// shift that holds the mass to the exact volume against the smoothed Heaviside's excess over the
+// sharp edges (+0.4 % of the volume unshifted: 0.5 µm, 1.1 % of a voxel). A sphere has φ = 0 at
+// its radius within 2 % of a voxel (trilinear interpolation of |x| − R, twice: onto the body
+// grid and at the query, errs by up to h²/(8R) each, 1.25 % of a voxel here), and both enclose
+// their exact volume (1e-6, the shift's tolerance).
+TEST(RealGrains, PrimitivesKeepTheirNominalSurface) {
+  const Eigen::Vector3d e(0.5e-3, 0.4e-3, 0.3e-3);
+  const GrainShape box = make_box(e, 20);
+  const double h = std::cbrt(6 * 8 * e.prod() / kPi) / 20;
+  const Eigen::Matrix3d R = box.orientation.toRotationMatrix();
+  for (int a = 0; a < 3; ++a)
+    for (double sign : {-1.0, 1.0}) {
+      Eigen::Vector3d face = Eigen::Vector3d::Zero();
+      face[a] = sign * e[a];
+      const Eigen::Vector3d body = R.transpose() * (face - box.centroid);
+      EXPECT_NEAR(box.phi.value(body), 0.0, 0.02 * h) << "face " << a << " " << sign;
+    }
+  EXPECT_NEAR(box.volume / (8 * e.prod()), 1.0, 1e-6);
+  EXPECT_LT(std::abs(box.volume_shift), 0.02 * h);
+  const double r = 0.425e-3;
+  const GrainShape ball = make_sphere(r, 20);
+  const double hs = 2 * r / 20;
+  for (const Eigen::Vector3d u : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0.6, 0.8), Eigen::Vector3d(-0.48, 0.6, -0.64)})
+    EXPECT_NEAR(ball.phi.value(ball.orientation.toRotationMatrix().transpose() * (r * u - ball.centroid)), 0.0, 0.02 * hs);
+  EXPECT_NEAR(ball.volume / (4.0 / 3.0 * kPi * r * r * r), 1.0, 1e-6);
+}

@@ -103,9 +103,14 @@ double mask_voxels_per_diameter(std::uint64_t voxels, const std::array<double, 3
 GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double, 3>& spacing_zyx,
                        const ShapeOptions& options = {}, const Eigen::Vector3d& mask_origin = Eigen::Vector3d::Zero());
 
-// Scene primitives, rasterised at `voxels_per_diameter` voxels across the equivalent diameter
-// (the sphere's diameter; (6V/π)^(1/3) for the others) and run through build_shape. A voxel is
-// inside when its centre is. The level set is made to enclose the primitive's exact volume
+// Scene primitives on a grid of `voxels_per_diameter` voxels across the equivalent diameter
+// (the sphere's diameter; (6V/π)^(1/3) for the others). The sphere and the box are sampled from
+// their exact signed distance, which replaces steps 2-3 (no EDT, no smoothing): they keep their
+// nominal surface (a box's flat faces stay where they are, instead of moving out by the volume
+// shift that gives back the volume the smoothing took from its edges: 3 % of a 0.3 mm
+// half-height at 20 voxels per diameter) and their sharp edges. The ellipsoid, which has no
+// closed-form distance, is rasterised (a voxel is inside when its centre is) and run through
+// build_shape. Either way the level set is made to enclose the primitive's exact volume
 // (target_volume), not that of its raster, so a DEM sphere has the mass of a sphere. `node_spacing` (m) > 0 overrides options.node_spacing. The raster
 // is centred on the primitive, so `centroid` is ≈ 0 and the body axes follow the primitive's
 // axes sorted longest first: for semi-axes or half-extents given longest first along x, y, z,
