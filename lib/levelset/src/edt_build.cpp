@@ -217,8 +217,10 @@ EdtBuildReport edt_build(const EdtBuildOptions& opt, const std::string& labels_p
             std::uint8_t* out = mask.data() + mask.index(z - b.lo[0], y - b.lo[1], 0);
             for (long x = b.lo[2]; x <= b.hi[2]; ++x) out[x - b.lo[2]] = row[x] == id;
           }
-        const Eigen::Vector3d origin(b.lo[2] * spacing[2], b.lo[1] * spacing[1], b.lo[0] * spacing[0]);
-        run_isolated([&] { shapes[t] = build_shape(mask, spacing, opt.shape_options(id), origin); });
+        const double hmin = std::min({spacing[0], spacing[1], spacing[2]});
+        const Eigen::Vector3d origin(b.lo[2] * (spacing[2] / hmin), b.lo[1] * (spacing[1] / hmin),
+                                     b.lo[0] * (spacing[0] / hmin));  // voxels
+        run_isolated([&] { shapes[t] = build_shape_in_voxels(mask, spacing, opt.shape_options(id), origin); });
         writer.set(t, to_dense(shapes[t].phi, id));
         shapes[t].phi = Grid();  // the dense level set now lives in the writer, as a narrow band
       } catch (const NumericalError& e) {

@@ -320,8 +320,8 @@ double mask_voxels_per_diameter(std::uint64_t voxels, const std::array<double, 3
   return std::cbrt(6.0 * static_cast<double>(voxels) * (s[0] / hmin) * (s[1] / hmin) * (s[2] / hmin) / kPi);
 }
 
-GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s, const ShapeOptions& opt,
-                       const Eigen::Vector3d& mask_origin) {
+GrainShape build_shape_in_voxels(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s,
+                                 const ShapeOptions& opt, const Eigen::Vector3d& origin) {
   opt.check();
   if (!(s[0] > 0 && s[1] > 0 && s[2] > 0) || !std::isfinite(s[0] * s[1] * s[2]))
     throw SchemaError(cat("voxel size must be > 0 along z, y, x; got ", s[0], ", ", s[1], ", ", s[2]));
@@ -329,33 +329,42 @@ GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double
   for (size_t i = 0; i < mask.size(); ++i) count += mask.data()[i] != 0;
   if (count == 0) throw NumericalError("build_shape: the mask is empty");
   // Every grid algorithm runs in voxel units of the grid it works on; the physical scale (the
-  // smallest voxel edge, or the resampled edge) is applied once, at the end.
+  // smallest voxel edge, or the resampled edge) is applied once, at the end. What enters in
+  // voxel units (the voxel-edge ratios, the mask's volume in voxels, the origin) is exact, so the
+  // same mask at any voxel size gives the same numbers before that one multiplication.
   const double hmin = std::min({s[0], s[1], s[2]});
+  const std::array<double, 3> sv = {s[0] / hmin, s[1] / hmin, s[2] / hmin};
   const double vpd = mask_voxels_per_diameter(count, s);
+  const double target = opt.target_volume > 0 ? opt.target_volume / (hmin * hmin * hmin)
+                                               : static_cast<double>(count) * sv[0] * sv[1] * sv[2];
+  const double spacing_length = opt.node_spacing_length / hmin;
   ShapeOptions o = opt;
-  const double mask_volume = static_cast<double>(count) * s[0] * s[1] * s[2];
-  if (o.target_volume == 0) o.target_volume = mask_volume;
   GrainShape out;
   if (opt.max_voxels_per_diameter > 0 && vpd > opt.max_voxels_per_diameter) {
     // 0. Resolution control: a large grain is box-filtered onto cubic voxels that give it
     // max_voxels_per_diameter across, so its cost is bounded; its volume stays the fine mask's.
-    const double H = vpd / opt.max_voxels_per_diameter;  // in units of hmin
-    const std::array<double, 3> sv = {s[0] / hmin, s[1] / hmin, s[2] / hmin};
+    const double H = vpd / opt.max_voxels_per_diameter;  // coarse voxel edge, in units of hmin
     const Array3<std::uint8_t> coarse = resample_mask(mask, sv, H);
-    const double unit = H * hmin;  // m per coarse voxel
-    o.target_volume /= unit * unit * unit;
-    o.node_spacing_length /= unit;
-    out = scale_shape(build_shape_voxels(coarse, {1.0, 1.0, 1.0}, o, mask_origin / unit), unit);
+    o.target_volume = target / (H * H * H);
+    o.node_spacing_length = spacing_length / H;
+    out = scale_shape(build_shape_voxels(coarse, {1.0, 1.0, 1.0}, o, origin / H), H * hmin);
     out.resample_factor = H;
   } else {
-    o.target_volume /= hmin * hmin * hmin;
-    o.node_spacing_length /= hmin;
-    out = scale_shape(build_shape_voxels(mask, {s[0] / hmin, s[1] / hmin, s[2] / hmin}, o, mask_origin / hmin), hmin);
+    o.target_volume = target;
+    o.node_spacing_length = spacing_length;
+    out = scale_shape(build_shape_voxels(mask, sv, o, origin), hmin);
     out.resample_factor = 1;
   }
-  out.mask_volume = mask_volume;
+  out.mask_volume = static_cast<double>(count) * s[0] * s[1] * s[2];
   out.mask_voxels_per_diameter = vpd;
   return out;
+}
+
+GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double, 3>& s, const ShapeOptions& opt,
+                       const Eigen::Vector3d& mask_origin) {
+  const double hmin = std::min({s[0], s[1], s[2]});
+  if (!(hmin > 0)) throw SchemaError(cat("voxel size must be > 0 along z, y, x; got ", s[0], ", ", s[1], ", ", s[2]));
+  return build_shape_in_voxels(mask, s, opt, mask_origin / hmin);
 }
 
 namespace {

@@ -102,6 +102,10 @@ double mask_voxels_per_diameter(std::uint64_t voxels, const std::array<double, 3
 // may touch its border (it is padded here). NumericalError if it is empty or the pipeline fails.
 GrainShape build_shape(const Array3<std::uint8_t>& mask, const std::array<double, 3>& spacing_zyx,
                        const ShapeOptions& options = {}, const Eigen::Vector3d& mask_origin = Eigen::Vector3d::Zero());
+// The same with the mask's origin in units of the smallest voxel edge (edt-build passes the
+// crop's corner voxel index, so the result does not depend on the voxel size even in its last bit).
+GrainShape build_shape_in_voxels(const Array3<std::uint8_t>& mask, const std::array<double, 3>& spacing_zyx,
+                                 const ShapeOptions& options, const Eigen::Vector3d& mask_origin_voxels);
 
 // Scene primitives on a grid of `voxels_per_diameter` voxels across the equivalent diameter
 // (the sphere's diameter; (6V/π)^(1/3) for the others). The sphere and the box are sampled from
