@@ -22,3 +22,14 @@ synth_ct:
   drift: 0.05  # in [-0.5, 0.5]; relative intensity change along z
   cupping: 0.04  # in [0, 0.5]; relative dip at the axis
   supersampling: 2  # in [1, 6]; sub-samples per voxel edge
+  min_diameter: 0  # m; >= 0; smallest grain diameter, redrawn below (0: none)
+  max_diameter: 0  # m; >= 0; largest grain diameter, redrawn above (0: none)
+  shell_fraction: 0  # in [0, 1]; fraction of the grains that are hollow shells
+  shell_thickness: 0.25  # in [0.02, 0.95]; shell wall, fraction of the grain radius
+  shell_opening: 0  # in [0, 0.9]; fraction of each shell cut away by a plane
+  pores_per_grain: 0  # in [0, 50]; mean intragranular pores per grain (Poisson)
+  pore_radius: 0.1  # in (0, 0.5]; median pore radius, fraction of the grain radius
+  pore_radius_spread: 0.3  # in [0, 1]; standard deviation of ln(pore radius)
+  dust_count: 0  # in [0, 1000000]; dust fragments added to the grains
+  dust_min_diameter: 8e-05  # m; > 0; smallest dust diameter
+  dust_max_diameter: 0.00016  # m; > 0; largest dust diameter
