@@ -7,8 +7,10 @@
 #include <string>
 
 #include "idem/assembly/column.hpp"
+#include "idem/core/random.hpp"
 #include "idem/dem/engine.hpp"
 #include "idem/dem/scene.hpp"
+#include "idem/io/grains_file.hpp"
 #include "idem/levelset/edt_build.hpp"
 
 using namespace idem;
@@ -101,4 +103,22 @@ TEST(Series, TheColumnStartsWithoutContactsInsideItsWallsAndBehindTheGate) {
     EXPECT_EQ(a.grain_shape.size(), 12u);
     EXPECT_EQ(a.morphology == 1 ? 0.0 : 1.0, a.blend);
   }
+}
+
+TEST(Series, TheDefaultSizeBandKeepsTheSamplesSelection) {
+  // The sample is narrow (sd of ln d 0.11): the default band and floor keep every complete grain,
+  // and the order is the one of the rule before them (every complete grain, shuffled with
+  // Rng(seed)), so the sample's columns are unchanged.
+  const io::GrainTable t = io::read_grains(sample_grains());
+  const assembly::Selection s = assembly::select_grains(t, assembly::AssembleOptions{});
+  EXPECT_EQ(s.rule, "band");
+  EXPECT_GE(s.complete, 80u);
+  EXPECT_EQ(s.above_floor, s.complete);
+  EXPECT_EQ(s.in_band, s.complete);
+  std::vector<size_t> before;
+  for (size_t r = 0; r < t.size(); ++r)
+    if (!t.touches_edge[r]) before.push_back(r);
+  Rng rng(1);
+  for (size_t i = before.size(); i > 1; --i) std::swap(before[i - 1], before[rng.below(i)]);
+  EXPECT_EQ(s.order, before);
 }

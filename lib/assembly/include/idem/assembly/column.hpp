@@ -1,10 +1,30 @@
 // assemble-column: the collapse column of the paper (§3) and its M01–M20 morphology series.
 //
-// Selection (seeded): the grains of grains.h5 that are complete (not cut by the scan's edge)
-// are shuffled with idem::Rng(seed) and taken in that order; when the column needs more grains
-// than there are, the list is reused from its start (each reuse is a separate grain with its
-// own orientation; the log says how many repeat). Too few complete grains (< `min_distinct`)
-// falls back to every grain, with a warning.
+// Selection (seeded; select_grains). A real scan holds grains from dust to hundreds of voxels
+// across, shell fragments and grains cut by the scan's edge; the column takes one size class:
+//   1. complete: not cut by the scan's edge (touches_edge == 0), when `complete_grains_only`;
+//   2. above the floor: at least `min_voxels` voxels in labels.h5 (dust and debris never count);
+//   3. in the band: equivalent diameter d within [band_min, band_max] × d_ref, where d_ref is
+//      the median d of the grains that pass 1 and 2 (so dust does not set it; the mean of the
+//      two middle ones for an even count).
+// The eligible grains, in the order of grains.h5, are shuffled with idem::Rng(seed)
+// (Fisher-Yates) and taken in that order; when the column needs more grains than there are,
+// the list is reused from its start (each reuse is a separate grain with its own orientation).
+// Fewer than `min_distinct` eligible grains: a warning, and the rule is widened one step at a
+// time until `min_distinct` pass or nothing is left to widen — the band is dropped ("floor":
+// 1 and 2), then the floor ("complete": 1), then the edge ("all": every grain). The step used
+// is reported as `rule` ("band" when none was needed). The defaults, 0.67–1.5 × d_ref (±3.7 sd
+// of ln d for a sample as narrow as data_samples/sand_ct, sd 0.11) and 500 voxels (about 10
+// voxels across), keep every complete grain of that sample (88 of 200; its extremes are 0.76 and
+// 1.37 × d_ref, its smallest 2393 voxels): its columns are those of the rule before the band.
+//
+// A grain that fails (idem::NumericalError from its morph or roundness, in any member) is
+// dropped: it is taken out of the shuffled list, the column is filled again from the rest (as if
+// the grain had not been eligible) and the scale and the series are recomputed; its id, the member
+// and the reason are logged and reported (ColumnReport::skipped; skipped.csv). The failures
+// are gathered per grain in a fixed order, so the result is the same on any thread count.
+// With `strict` the first failure (in the column's order) is an error naming the grain (exit 3).
+// Every eligible grain failing is an error.
 //
 // Scale: one factor for all grains, so that the mean equivalent diameter of the column's grains
 // is `mean_diameter` (shape, and the size distribution, are kept).
@@ -32,11 +52,14 @@
 // friction_spheres at the last member.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "idem/io/assembly_file.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/grains_file.hpp"
 
 namespace idem::io {
 class Context;
@@ -54,7 +77,11 @@ struct AssembleOptions {
   std::vector<int> morphologies;   // members to write (default: all)
   double blend_exponent = 1.0;     // t_k = ((k−1)/(members−1))^p
   bool complete_grains_only = true;  // skip grains cut by the scan's edge
-  int min_distinct = 20;           // fewer complete grains than this: use every grain
+  long min_voxels = 500;           // voxels; smaller grains (dust) are never picked nor set d_ref
+  double band_min = 0.67;          // × d_ref, smallest equivalent diameter picked
+  double band_max = 1.5;           // × d_ref, largest equivalent diameter picked
+  int min_distinct = 20;           // fewer eligible grains than this: widen the rule (above)
+  bool strict = false;             // a grain that fails is an error instead of being dropped
   double friction_irregular = 0.5; // μ of M01
   double friction_spheres = 0.25;  // μ of the last member
   double density = 2500;           // kg/m³
@@ -75,14 +102,59 @@ struct SeriesSummary {
   double max_mass_error = 0;  // max over grains of |V_k − V_1| / V_1
 };
 
-// Builds the members of the series listed in options.morphologies (all by default). Returns one
-// Assembly per member, in that order, and fills `summary` (one row per member built: 1, the
-// requested ones and the last, which set the friction law).
-std::vector<io::Assembly> build_series(const std::string& grains_h5, const AssembleOptions& options,
-                                       std::vector<SeriesSummary>* summary = nullptr);
+// The seeded selection (rules above) on a grain table.
+struct Selection {
+  std::vector<std::size_t> order;  // rows of the table, eligible, in the order they are taken
+  std::string rule;                // "band", "floor", "complete" or "all": the step used
+  std::size_t grains_in_file = 0;  // rows of the table
+  std::size_t complete = 0;        // not cut by the edge (all rows without touches_edge)
+  std::size_t above_floor = 0;     // complete (when complete_grains_only) and >= min_voxels
+  std::size_t in_band = 0;         // ... and within the band
+  double reference_diameter = 0;   // m, d_ref
+  double band_lo = 0, band_hi = 0; // m, band_min·d_ref and band_max·d_ref
+};
+// SchemaError (naming `where`) if the table has no grain.
+Selection select_grains(const io::GrainTable& table, const AssembleOptions& options,
+                        const std::string& where = "grains.h5");
 
-// The tool: reads ctx.inputs()[0], writes OUTPUT/Mxx.h5 (+ .vdb) for each member and a
-// series.csv summary.
+// The source rows of a column of `count` grains from the eligible rows in their order: grain i
+// is order[i mod order.size()] (none when order is empty).
+std::vector<std::size_t> column_rows(const std::vector<std::size_t>& order, std::size_t count);
+
+// A grain dropped from the column because it failed.
+struct SkippedGrain {
+  std::uint32_t id = 0;  // grains.h5 id
+  int member = 0;        // the member that failed (1: the roundness reference, blend 0)
+  std::string reason;    // the NumericalError's message
+};
+
+// What build_series did with the grains file.
+struct ColumnReport {
+  Selection selection;
+  std::size_t distinct_used = 0;  // distinct grains in the column
+  std::size_t repeats = 0;        // grains that reuse one already in the column
+  double scale = 0;               // the one length factor applied to every grain
+  std::vector<SkippedGrain> skipped;  // in the order they were dropped
+};
+
+// Builds the members of the series listed in options.morphologies (all by default). Returns one
+// Assembly per member, in that order, fills `summary` (one row per member built: 1, the
+// requested ones and the last, which set the friction law) and `report`. Only the grains the
+// column uses are read from grains.vdb.
+std::vector<io::Assembly> build_series(const std::string& grains_h5, const AssembleOptions& options,
+                                       std::vector<SeriesSummary>* summary = nullptr,
+                                       ColumnReport* report = nullptr);
+
+// The tool: reads ctx.inputs()[0], writes OUTPUT/Mxx.h5 (+ .vdb) for each member, a series.csv
+// summary (per member; the selection's columns, the same on every row, at the end: see
+// series_csv) and skipped.csv (id,member,reason of each grain dropped; the header alone if none).
 void run_assemble(const AssembleOptions& options, io::Context& context);
+
+// series.csv's text: one row per member, the columns member, blend, mean_sphericity_krumbein,
+// mean_sphericity_wadell, mean_roundness, friction, max_mass_error, then the selection's, the same
+// on every row: grains_in_file, complete, above_floor, in_band, rule, band_min_m, band_max_m
+// (m, the band), reference_diameter_m (m, d_ref, before scaling), distinct_used, repeats, scale,
+// skipped (grains dropped) and skipped_ids (their ids, ';'-separated).
+std::string series_csv(const std::vector<SeriesSummary>& summary, const ColumnReport& report);
 
 }  // namespace idem::assembly
