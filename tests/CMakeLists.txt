@@ -70,6 +70,7 @@ idem_unit_test(test_levelset_shapes SOURCES unit/levelset/test_mass_properties.c
                unit/levelset/test_real_grains.cpp
                DEPENDS idem::levelset)
 idem_cli_test(edt_build)
+idem_cli_test(real_scan TIMEOUT 900)
 idem_cli_test(edt_build_threads LABELS slow)
 idem_cli_test(simulate_dem)
 idem_unit_test(test_analysis SOURCES unit/analysis/test_fit.cpp unit/analysis/test_measures.cpp

@@ -28,6 +28,14 @@ std::string num(double v) {
   return o.str();
 }
 
+// Three significant digits, for titles.
+std::string short_num(double v) {
+  std::ostringstream o;
+  o.precision(3);
+  o << v;
+  return o.str();
+}
+
 }  // namespace
 
 SizeSummary summarise(const SizeDistribution& s) {
@@ -129,8 +137,8 @@ void write_size_plot(const std::string& path, const SizeDistribution& s, const S
   const double ymax = std::max(*std::max_element(built.begin(), built.end()), *std::max_element(skipped.begin(), skipped.end()));
   left.y = {0, std::max(1.0, 1.08 * ymax)};
   left.xlog = true;
-  left.xlabel = "equivalent diameter (#gmm#u m)";
-  left.ylabel = "labels per size class (classes #(2214)2 apart)";
+  left.xlabel = "equivalent diameter (#gmm)";
+  left.ylabel = "labels per size class (a factor 1.41 apart)";
   left.title = cat(s.id.size(), " labels: ", sum.built, " built, ", sum.skipped, " skipped");
   fig.panel(left);
   std::vector<double> x, y;
@@ -145,8 +153,8 @@ void write_size_plot(const std::string& path, const SizeDistribution& s, const S
   right.right = 0.97;
   right.y = {0, 100};
   right.ylabel = "percent finer by volume (built grains)";
-  right.title = cat("grading curve: d10 ", num(sum.d10 / um), ", d50 ", num(sum.d50 / um), ", d90 ", num(sum.d90 / um),
-                    " #gmm#u m");
+  right.title = cat("grading curve: d10 ", short_num(sum.d10 / um), ", d50 ", short_num(sum.d50 / um), ", d90 ",
+                    short_num(sum.d90 / um), " #gmm");
   right.title_scale = 0.9;
   fig.panel(right);
   std::vector<double> cx{edge(0)}, cy{0};
