@@ -204,8 +204,15 @@ EdtBuildReport edt_build(const EdtBuildOptions& opt, const std::string& labels_p
   std::vector<std::string> failure(todo.size());  // "" = built
   Timer timer;
   Progress progress("edt-build", static_cast<std::int64_t>(todo.size()), "grains");
+  // Largest grains first, so that a few large ones do not finish alone at the end of the run
+  // (longest-processing-time order); each grain keeps its slot, so the files do not change.
+  std::vector<size_t> by_size(todo.size());
+  for (size_t t = 0; t < todo.size(); ++t) by_size[t] = t;
+  std::stable_sort(by_size.begin(), by_size.end(),
+                   [&](size_t a, size_t b) { return box[todo[a]].count > box[todo[b]].count; });
   tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t t = range.begin(); t < range.end(); ++t) {
+    for (size_t k = range.begin(); k < range.end(); ++k) {
+      const size_t t = by_size[k];
       const size_t r = todo[t];
       const std::uint32_t id = v.ids[r];
       const Box& b = box[r];
