@@ -9,12 +9,18 @@
 // The DEM's per-node force −kφ∇φ reads φ as a depth, so such a field is ~10 % softer than the
 // contact law says, and the work it does is not the ½kφ² it stores.
 //
-// redistance() extracts the zero level set as a triangle mesh (OpenVDB volumeToMesh, the
-// trilinear zero crossings on the voxel edges, no adaptivity) and replaces φ by the exact signed
-// distance to that mesh (OpenVDB meshToVolume, through levelSetRebuild), in the whole interior
-// and up to `exterior_band` voxels outside. Farther out φ keeps its input values. The surface
-// moves by the mesh's chordal error only, O(h²κ) (a sphere of 20 voxels per diameter: its volume
-// by under 0.1 %); the caller's volume-preserving shift corrects that as well.
+// redistance() replaces φ, within `exterior_band` voxels of its zero level on either side, by the
+// distance to the zero level of φ's own trilinear interpolant: from each voxel, Newton
+// projection along the gradient (x ← x − φ∇φ/|∇φ|², steps of at most a voxel, until |φ| < 1e-5
+// voxel) reaches the surface, and the distance travelled, with φ's sign, is the new value (a
+// voxel whose projection does not converge, on a flat or saddle-shaped stretch, keeps its value).
+// Deeper inside, OpenVDB's fast sweeping (dilateSdf) extends the distance from that band; farther
+// outside φ keeps its input values. The surface moves only by the re-interpolation of the new
+// values (second order in the voxel size). Against the distance
+// to the zero level's triangle mesh (OpenVDB levelSetRebuild, used before), on a 24:16:10
+// ellipsoid at 10, 20 and 40 voxels per diameter (bench_shape): 1.8, 2.8 and 2.6 times faster;
+// mean |∇φ| on the surface 1.018, 1.009, 0.9996 (mesh 0.993, 1.003, 0.998); inertia, Krumbein
+// and Wadell sphericity closer to the closed forms at every resolution. All in voxel units.
 #pragma once
 
 #include <array>
