@@ -35,3 +35,10 @@ add_executable(bench_mpi bench_mpi.cpp)
 target_link_libraries(bench_mpi PRIVATE idem::dem idem::cfd MPI::MPI_C)
 target_compile_definitions(bench_mpi PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 set_target_properties(bench_mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# edt-build's resolution control on real-like grains: volume, inertia, sphericity and roundness
+# against voxels per diameter, with the per-grain time (bench/edt_resolution.sh, target bench-real;
+# issue 17).
+add_executable(bench_resolution bench_resolution.cpp)
+target_link_libraries(bench_resolution PRIVATE idem::levelset idem::io)
+set_target_properties(bench_resolution PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -157,7 +157,23 @@ bench-mpi: $(OUT)/grains.h5 $(OUT)/assemblies/$(WET_MORPH).h5
 	@mkdir -p $(OUT)/bench
 	BIN=$(BIN) MPIRUN="$(MPIRUN)" WET_ASSEMBLY=$(OUT)/assemblies/$(WET_MORPH).h5 bash $(ROOT)/bench/mpi_scaling.sh $< $(OUT)/bench
 
-bench: bench-cfd bench-edt bench-stages bench-dem bench-coupling bench-wet bench-mpi
+# Real micro-CT scans end to end (issue 17), on the real-like 300³ scan of configs/synth_real.yaml
+# (made once in $(OUT)/bench/real-work): edt-build's time against error over
+# max_voxels_per_diameter (bench/edt_resolution.sh: edt_resolution.csv), the scan through segment
+# and edt-build on 2 and 1 threads (bench/real_scan.sh: real_scan.csv), edt-build per grain beside
+# a SciPy EDT + Gaussian script on the sample (bench/edt_build_vs_scipy.sh: edt_build_vs_scipy.csv)
+# and segment's matches against the truth beside a scikit-image h-maxima watershed
+# (bench/segment_quality.sh: segment_quality.csv). The peers' rows need python3-scipy,
+# python3-h5py, python3-skimage (scripts/peer-packages.txt) and are skipped without them.
+.PHONY: bench-real
+bench-real:
+	@mkdir -p $(OUT)/bench
+	bash $(ROOT)/bench/edt_resolution.sh $(BIN) $(OUT)/bench
+	bash $(ROOT)/bench/real_scan.sh $(BIN) $(OUT)/bench
+	bash $(ROOT)/bench/edt_build_vs_scipy.sh $(BIN) $(OUT)/bench
+	bash $(ROOT)/bench/segment_quality.sh $(BIN) $(OUT)/bench
+
+bench: bench-cfd bench-edt bench-stages bench-dem bench-coupling bench-wet bench-mpi bench-real
 	@echo "bench: CSV files in $(OUT)/bench"
 
 clean:
