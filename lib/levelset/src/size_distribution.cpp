@@ -21,17 +21,10 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-std::string num(double v) {
+// `digits` significant digits: 10 for the CSV, 3 for titles.
+std::string num(double v, int digits = 10) {
   std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
-
-// Three significant digits, for titles.
-std::string short_num(double v) {
-  std::ostringstream o;
-  o.precision(3);
+  o.precision(digits);
   o << v;
   return o.str();
 }
@@ -153,8 +146,8 @@ void write_size_plot(const std::string& path, const SizeDistribution& s, const S
   right.right = 0.97;
   right.y = {0, 100};
   right.ylabel = "percent finer by volume (built grains)";
-  right.title = cat("grading curve: d10 ", short_num(sum.d10 / um), ", d50 ", short_num(sum.d50 / um), ", d90 ",
-                    short_num(sum.d90 / um), " #gmm");
+  right.title = cat("grading curve: d10 ", num(sum.d10 / um, 3), ", d50 ", num(sum.d50 / um, 3), ", d90 ",
+                    num(sum.d90 / um, 3), " #gmm");
   right.title_scale = 0.9;
   fig.panel(right);
   std::vector<double> cx{edge(0)}, cy{0};
