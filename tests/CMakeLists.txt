@@ -88,3 +88,5 @@ idem_unit_test(test_coupling SOURCES unit/coupling/test_solid_fraction.cpp unit/
                unit/coupling/test_hydrodynamic_force.cpp unit/coupling/test_coupled_step.cpp DEPENDS idem::coupling)
 idem_unit_test(test_coupling_slow SOURCES unit/coupling/test_coupled_step_slow.cpp DEPENDS idem::coupling LABELS slow)
 idem_unit_test(test_coupling_dkt_slow SOURCES unit/coupling/test_dkt_slow.cpp DEPENDS idem::coupling LABELS slow)
+# The regression suite: three small runs against stored references (tests/regression/README.md).
+add_subdirectory(regression)
