@@ -1,8 +1,11 @@
 // bench_coupling: the resolved CFD-iDEM coupling's time against error and its stability stress
 // (../shared/DESIGN.md §5; issue 7, CFD-iDEM validation and benchmarks). Library only: every
-// grain is a level set from levelset::make_sphere, as scenes make their spheres, and every run
-// is a coupling::CoupledStep with its own self-checks. Not a test: bench/coupling_bench.sh
-// drives it. CSV on stdout, the header line with --header; progress on stderr.
+// grain is a level set from levelset::make_sphere, as scenes make their spheres; every run of
+// free grains is the coupled loop the simulate tool runs (coupling::CoupledRun: the fluid step
+// over whole DEM steps of dem::Runner, with both halves' self-checks), and a run of held grains
+// only advances the fluid around them (coupling::FluidCoupling). Not a test:
+// bench/coupling_bench.sh drives it. CSV on stdout, the header line with --header; progress on
+// stderr.
 //
 //   bench_coupling settling [--cells "4 6 8"] [--dt-factors "1 0.5"] [--substeps "auto 1000"]
 //                           [--inertia "1"] [--imposition threshold] [--end-time 0.2] [--viscosity 5.2e-5] [--quick]
@@ -16,12 +19,15 @@
 //       of the run. Reference: Schiller–Naumann's U∞ divided by the Haberman & Sayre wall factor
 //       of a tube of the box's cross-section area (K = 1.299; ±2 % for the shape of the
 //       cross-section, ~1 % for the correlation at Re 0.1: the test's header). One row per combination of
-//       the lists: fluid cells per diameter; dt factor (the automatic step, CoupledStep::
-//       stable_time_step, times the factor, every step); DEM sub-steps per fluid step ("auto":
-//       the fewest within the DEM's stable step; a number: fixed, which must not exceed the
-//       critical step); and the internal-inertia term (coupling.internal_inertia: 1 rigid, the
-//       default; 2 fluid, Kempe & Fröhlich's face sum; 0 off, with min_density_ratio lowered to 0.4 so that 1.5 is admitted — the
-//       terminal velocity does not depend on that term in the continuum, where it is ρ_f V dv/dt).
+//       the lists: fluid cells per diameter; dt factor (every fluid step is at most the coupled
+//       stable step, FluidCoupling::stable_time_step, times the factor, in whole DEM steps; a
+//       factor above 1 leaves "auto" at the stable step itself); DEM steps per fluid step
+//       (coupling.dem_substeps; "auto": the DEM's automatic step, and as many of them as the
+//       bound allows; a number N: that many, of a DEM step (simulate.time_step) the N-th of the
+//       bound at t = 0, fewer when the bound later shrinks); and the internal-inertia term
+//       (coupling.internal_inertia: 1 rigid, the default; 2 fluid, Kempe & Fröhlich's face sum;
+//       0 off, with min_density_ratio lowered to 0.4 so that 1.5 is admitted — the terminal
+//       velocity does not depend on that term in the continuum, where it is ρ_f V dv/dt).
 //       --quick: 4 and 6 cells per diameter, factor 1, auto sub-steps, 0.02 s (a check that the
 //       whole path runs, for CI; its velocities are far from terminal). Columns:
 //         cells_per_diameter,imposition,dt_factor,dem_substeps,fluid_steps,wall_seconds,
@@ -83,22 +89,24 @@
 //                              load's size, non-finite fields) must catch what follows.
 //         dem_step_per_critical
 //                              a sphere (ρ_s/ρ_f = 2.5) resting on a DEM floor at the box's bottom,
-//                              in fluid at rest, the fluid step fixed at its first automatic
-//                              value and coupling.dem_substeps fixed so that the DEM step is each
-//                              of --dem-factors times its critical step 2/ω, with
-//                              simulate.force_time_step (DemSettings::force_time_step) true. The
-//                              critical step assumes 4 contact nodes on both grains of a pair
-//                              (dem/timestep.hpp); a sphere on a wall engages about one node, on
-//                              its side only, so the true limit lies a few times higher.
+//                              in fluid at rest, the DEM step (simulate.time_step) each of
+//                              --dem-factors times its critical step 2/ω, with
+//                              simulate.force_time_step (DemSettings::force_time_step) true, and
+//                              coupling.dem_substeps fixed at the whole DEM steps within the first
+//                              automatic fluid step (at least one). The critical step assumes 4
+//                              contact nodes on both grains of a pair (dem/timestep.hpp); a sphere
+//                              on a wall engages about one node, on its side only, so the true
+//                              limit lies a few times higher.
 //         dem_substeps_refused the same at 2× the critical step without force_time_step: the
-//                              ConfigError of CoupledStep::advance_grains.
+//                              ConfigError of dem::Runner's constructor.
 //       Columns:
 //         knob,value,outcome,steps_run,time_step_s,max_grain_speed_m_s,max_fluid_speed_m_s,
 //         wall_seconds
 //       outcome: "ok", or "caught: TYPE: " and the first 100 characters of the message (after
-//       CoupledStep's "coupling: step N (t = …): " prefix) with its commas removed, or
-//       "SILENT_NAN"; time_step_s: the fluid step of the first step (the
-//       automatic one, or its multiple); the speeds: the largest over the steps run.
+//       FluidCoupling's "coupling: step N (t = …): " prefix) with its commas removed, or
+//       "SILENT_NAN"; time_step_s: the fluid step of the first step (the automatic one, or its
+//       multiple; empty when a free run stopped inside its first step); the speeds: the largest
+//       over the steps run.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -113,6 +121,7 @@
 #include "idem/core/parallel.hpp"
 #include "idem/core/strings.hpp"
 #include "idem/core/timer.hpp"
+#include "idem/coupling/coupled_run.hpp"
 #include "idem/coupling/coupled_step.hpp"
 #include "idem/coupling/drag_laws.hpp"
 #include "idem/dem/scene.hpp"
@@ -120,8 +129,9 @@
 
 using namespace idem;
 using namespace idem::bench;
-using idem::coupling::CoupledStep;
+using idem::coupling::CoupledRun;
 using idem::coupling::CouplingOptions;
+using idem::coupling::FluidCoupling;
 
 namespace {
 
@@ -167,14 +177,14 @@ dem::System one_sphere(double density, const Eigen::Vector3d& centre) {
 }
 
 // The box's six faces as DEM walls too (the fluid's no-slip does not stop a grain that reaches
-// a face; CoupledStep stops the run when a centre leaves the box).
+// a face; FluidCoupling stops the run when a centre leaves the box).
 void add_box_walls(dem::System& sys, const Eigen::Vector3d& box) {
   const std::vector<dem::Wall> walls = dem::box_walls(Eigen::Vector3d::Zero(), box);
   sys.walls.insert(sys.walls.end(), walls.begin(), walls.end());
 }
 
-// A message as one CSV field: without the "coupling: step N (t = …, Δt = …): " that CoupledStep
-// puts before every message (the row's steps_run says as much), commas removed (field() also
+// A message as one CSV field: without the "coupling: step N (t = …, Δt = …): " that
+// FluidCoupling puts before every message of a fluid step (the row's steps_run says as much), commas removed (field() also
 // turns newlines and quotes into ';'), cut after `n` characters (UTF-8 code points, so that no
 // character is split).
 std::string short_message(std::string what, std::size_t n = 100) {
@@ -193,6 +203,17 @@ std::string short_message(std::string what, std::size_t n = 100) {
     i += c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : 4;
   }
   return s.substr(0, std::min(i, s.size()));
+}
+
+// The settings of a coupled run of `fluid` and `options` from t = 0 to end_time (s), the DEM's
+// step automatic, a grain frame every twentieth of the run (kept in memory, never written).
+coupling::WetRunSettings wet_settings(const cfd::FluidOptions& fluid, const CouplingOptions& options, double end_time) {
+  coupling::WetRunSettings s;
+  s.time.end_time = end_time;
+  s.time.output_interval = end_time / 20;
+  s.fluid = fluid;
+  s.coupling = options;
+  return s;
 }
 
 // ------------------------------------------------------------------------------ settling
@@ -243,18 +264,24 @@ int cmd_settling(const Args& a) {
           using Inertia = CouplingOptions::InternalInertia;
           options.internal_inertia = inertia == 0 ? Inertia::kOff : inertia == 2 ? Inertia::kFluid : Inertia::kRigid;
           if (inertia == 0) options.min_density_ratio = 0.4;
-          if (sub != "auto") options.dem_substeps = std::stoi(sub);
           std::string status = "ok";
           std::vector<double> t, v;
           long substeps_taken = 0;
           Timer timer;
           try {
-            CoupledStep coupled(sys, fluid, options);
-            while (coupled.time() < end_time * (1 - 1e-9)) {
-              const double dt = std::min(factor * coupled.stable_time_step(), end_time - coupled.time());
-              const coupling::CoupledStepInfo info = coupled.step(dt);
+            coupling::WetRunSettings settings = wet_settings(fluid, options, end_time);
+            if (sub != "auto") {  // N DEM steps of the N-th of the first fluid step's bound
+              const int n = std::stoi(sub);
+              dem::System probe_system = sys;
+              const FluidCoupling probe(probe_system, fluid, options);
+              settings.coupling.dem_substeps = n;
+              settings.time.time_step = factor * probe.stable_time_step() / n;
+            }
+            CoupledRun run(sys, settings);
+            while (!run.done()) {
+              const coupling::CoupledStepInfo info = run.step(factor * run.coupling().stable_time_step());
               substeps_taken += info.dem_substeps;
-              t.push_back(coupled.time());
+              t.push_back(run.time());
               v.push_back(-sys.grains[0].velocity.z());
             }
           } catch (const Error& e) {
@@ -340,13 +367,13 @@ int cmd_wake(const Args& a) {
         const double q = 0.5 * fluid.density * U * U * kPi * kD * kD / 4, end = end_d * kD / U;
         Timer timer;
         try {
-          CoupledStep coupled(sys, fluid, options);
+          FluidCoupling coupled(sys, fluid, options);  // held: only the fluid advances
           // Whole automatic steps only: each stage's projection moves the held faces and the next
           // imposition takes that back, so a step's exchange holds the previous step's last-stage
           // pressure impulse (α₃ Δt_{n−1} ∇p) in place of its own; a last step cut short to land on
           // `end` would misreport the load by the ratio of the two steps.
           while (coupled.time() < end) {
-            coupled.step(coupled.stable_time_step());
+            coupled.advance_fluid(coupled.stable_time_step());
             t.push_back(coupled.time());
             cd.push_back(-coupled.loads().at(0).total().force.z() / q);
             cd_rear = -coupled.loads().back().total().force.z() / q;
@@ -399,7 +426,7 @@ struct StressResult {
   double seconds = 0;
 };
 
-bool state_finite(const dem::System& sys, const CoupledStep& c) {
+bool state_finite(const dem::System& sys, const FluidCoupling& c) {
   for (const auto& g : sys.grains)
     if (!g.position.allFinite() || !g.velocity.allFinite() || !g.body_momentum.allFinite() ||
         !g.external_force.allFinite())
@@ -407,23 +434,13 @@ bool state_finite(const dem::System& sys, const CoupledStep& c) {
   return std::isfinite(c.fluid().max_velocity());
 }
 
-// Builds the coupled step (inside the try: its refusals are outcomes too) and runs `steps`
-// steps of `dt_of(coupled)`.
-StressResult stress_run(dem::System& sys, const cfd::FluidOptions& fluid, const CouplingOptions& options,
-                        const dem::DemSettings& dem, long steps, const std::function<double(CoupledStep&)>& dt_of) {
+// `body` builds its run inside the try (its refusals are outcomes too) and steps it, recording
+// into the result; a self-check's exception becomes the outcome.
+StressResult stress_outcome(const std::function<void(StressResult&)>& body) {
   StressResult r;
   Timer timer;
   try {
-    CoupledStep coupled(sys, fluid, options, dem);
-    for (long n = 0; n < steps; ++n) {
-      const double dt = dt_of(coupled);
-      if (n == 0) r.dt = dt;
-      coupled.step(dt);
-      ++r.steps;
-      for (const auto& g : sys.grains) r.max_grain = std::max(r.max_grain, g.velocity.norm());
-      r.max_fluid = std::max(r.max_fluid, coupled.fluid().max_velocity());
-    }
-    if (!state_finite(sys, coupled)) r.outcome = "SILENT_NAN";
+    body(r);
   } catch (const NumericalError& e) {
     r.outcome = "caught: NumericalError: " + short_message(e.what());
   } catch (const ConfigError& e) {
@@ -431,6 +448,38 @@ StressResult stress_run(dem::System& sys, const cfd::FluidOptions& fluid, const 
   }
   r.seconds = timer.seconds();
   return r;
+}
+
+// `steps` steps of the coupled loop with `settings` (each fluid step as the settings make it).
+StressResult stress_run(dem::System& sys, const coupling::WetRunSettings& settings, long steps) {
+  return stress_outcome([&](StressResult& r) {
+    CoupledRun run(sys, settings);
+    for (long n = 0; n < steps && !run.done(); ++n) {
+      const coupling::CoupledStepInfo info = run.step();
+      if (n == 0) r.dt = info.dt;
+      ++r.steps;
+      for (const auto& g : sys.grains) r.max_grain = std::max(r.max_grain, g.velocity.norm());
+      r.max_fluid = std::max(r.max_fluid, run.coupling().fluid().max_velocity());
+    }
+    if (!state_finite(sys, run.coupling())) r.outcome = "SILENT_NAN";
+  });
+}
+
+// `steps` fluid steps of `dt_of(coupling)` around grains held in place (no DEM).
+StressResult stress_held(dem::System& sys, const cfd::FluidOptions& fluid, const CouplingOptions& options, long steps,
+                         const std::function<double(FluidCoupling&)>& dt_of) {
+  return stress_outcome([&](StressResult& r) {
+    FluidCoupling coupled(sys, fluid, options);
+    for (long n = 0; n < steps; ++n) {
+      const double dt = dt_of(coupled);
+      if (n == 0) r.dt = dt;
+      coupled.advance_fluid(dt);
+      ++r.steps;
+      for (const auto& g : sys.grains) r.max_grain = std::max(r.max_grain, g.velocity.norm());
+      r.max_fluid = std::max(r.max_fluid, coupled.fluid().max_velocity());
+    }
+    if (!state_finite(sys, coupled)) r.outcome = "SILENT_NAN";
+  });
 }
 
 void print_row(const char* knob, double value, const StressResult& r) {
@@ -448,20 +497,21 @@ int cmd_stress(const Args& a) {
   const Eigen::Vector3d mid = 0.5 * box_d * kD + Eigen::Vector3d(0.31, -0.17, 0.23) * h;
   if (a.has("header"))
     std::printf("knob,value,outcome,steps_run,time_step_s,max_grain_speed_m_s,max_fluid_speed_m_s,wall_seconds\n");
-  const auto automatic = [](CoupledStep& c) { return c.stable_time_step(); };
+  // The free runs end after `steps` fluid steps, long before this.
+  constexpr double kEndTime = 100;
 
-  // Density ratio: the added-mass lag.
+  // Density ratio: the added-mass lag, at the automatic steps.
   for (double ratio : a.list("ratios", "2.5 1.5 1.1 0.8 0.6 0.5 0.45 0.4 0.3")) {
     dem::System sys = one_sphere(ratio * 1000, mid);
     add_box_walls(sys, box_d * kD);
     CouplingOptions options;
     options.min_density_ratio = 0.01;
-    print_row("density_ratio", ratio, stress_run(sys, fluid_box(box_d, cells, nu), options, {}, steps, automatic));
+    print_row("density_ratio", ratio, stress_run(sys, wet_settings(fluid_box(box_d, cells, nu), options, kEndTime), steps));
   }
   {
     dem::System sys = one_sphere(0.6 * 1000, mid);
     add_box_walls(sys, box_d * kD);
-    print_row("density_ratio_guard", 0.6, stress_run(sys, fluid_box(box_d, cells, nu), {}, {}, steps, automatic));
+    print_row("density_ratio_guard", 0.6, stress_run(sys, wet_settings(fluid_box(box_d, cells, nu), {}, kEndTime), steps));
   }
 
   // Fluid CFL: a held sphere in a periodic stream along x.
@@ -479,19 +529,20 @@ int cmd_stress(const Args& a) {
     sys.grains[0].fixed = true;
     return sys;
   };
+  const auto automatic = [](FluidCoupling& c) { return c.stable_time_step(); };
   for (double cfl : a.list("cfl", "0.5 0.8 1 1.3 1.5 1.7")) {
     dem::System sys = held();
-    print_row("fluid_cfl", cfl, stress_run(sys, stream(cfl, 1.8), {}, {}, steps, automatic));
+    print_row("fluid_cfl", cfl, stress_held(sys, stream(cfl, 1.8), {}, steps, automatic));
   }
   for (const bool limit : {true, false})
     for (double m : a.list("dt-multiples", limit ? "1.5 2 2.2 2.5 3 4 8" : "2.5 4 8")) {
       dem::System sys = held();
       print_row(limit ? "dt_multiple" : "dt_multiple_no_courant_limit", m,
-                stress_run(sys, stream(0.8, limit ? 1.8 : 1e9), {}, {}, steps,
-                           [m](CoupledStep& c) { return m * c.stable_time_step(); }));
+                stress_held(sys, stream(0.8, limit ? 1.8 : 1e9), {}, steps,
+                            [m](FluidCoupling& c) { return m * c.stable_time_step(); }));
     }
 
-  // DEM sub-steps: a sphere resting on a DEM floor, the DEM step a multiple of its critical one.
+  // The DEM step: a sphere resting on a DEM floor, the DEM step a multiple of its critical one.
   const auto resting = [&]() {
     dem::System sys = one_sphere(2.5 * 1000, Eigen::Vector3d(mid.x(), mid.y(), 0.5 * kD));
     add_box_walls(sys, box_d * kD);
@@ -500,24 +551,26 @@ int cmd_stress(const Args& a) {
   double fluid_dt = 0, critical = 0;
   {
     dem::System sys = resting();
-    CoupledStep probe(sys, fluid_box(box_d, cells, nu), {});
-    fluid_dt = probe.stable_time_step();
+    CoupledRun probe(sys, wet_settings(fluid_box(box_d, cells, nu), {}, kEndTime));
+    fluid_dt = probe.coupling().stable_time_step();
     critical = probe.dem_critical_step();
   }
-  const auto fixed_dt = [fluid_dt](CoupledStep&) { return fluid_dt; };
+  // simulate.time_step = f × the critical step, and the whole such steps within the first
+  // automatic fluid step as coupling.dem_substeps.
+  const auto dem_step = [&](double f, bool force) {
+    coupling::WetRunSettings s = wet_settings(fluid_box(box_d, cells, nu), {}, kEndTime);
+    s.time.time_step = f * critical;
+    s.dem.force_time_step = force;
+    s.coupling.dem_substeps = std::max(1, static_cast<int>(std::floor(fluid_dt / (f * critical))));
+    return s;
+  };
   for (double f : a.list("dem-factors", "0.25 0.5 1 2 3 4 8")) {
     dem::System sys = resting();
-    CouplingOptions options;
-    options.dem_substeps = std::max(1, static_cast<int>(std::ceil(fluid_dt / (f * critical))));
-    dem::DemSettings dem;
-    dem.force_time_step = true;
-    print_row("dem_step_per_critical", f, stress_run(sys, fluid_box(box_d, cells, nu), options, dem, steps, fixed_dt));
+    print_row("dem_step_per_critical", f, stress_run(sys, dem_step(f, true), steps));
   }
   {
     dem::System sys = resting();
-    CouplingOptions options;
-    options.dem_substeps = std::max(1, static_cast<int>(std::ceil(fluid_dt / (2 * critical))));
-    print_row("dem_substeps_refused", 2, stress_run(sys, fluid_box(box_d, cells, nu), options, {}, steps, fixed_dt));
+    print_row("dem_substeps_refused", 2, stress_run(sys, dem_step(2, false), steps));
   }
   return 0;
 }

@@ -167,9 +167,12 @@ Outcome run(dem::System& sys, double end_time, std::optional<double> dt_factor, 
     o.dt = r.time_step();
     o.critical = r.critical_step();
     if (track) track->start(sys);
-    o.sum = r.run("", "", [&](dem::Engine& e) {
-      if (track) track->sample(sys, e);
-    });
+    r.start();  // Runner::run's loop, step by step, to sample before every step
+    while (!r.done()) {
+      if (track) track->sample(sys, r.engine());
+      r.advance();
+    }
+    o.sum = r.finish();
   } catch (const NumericalError& e) {
     o.status = check_of(e.what()) + ": " + field(e.what());
   }

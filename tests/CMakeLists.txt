@@ -77,6 +77,7 @@ idem_cli_test(edt_build)
 idem_cli_test(real_scan TIMEOUT 900)
 idem_cli_test(edt_build_threads LABELS slow)
 idem_cli_test(simulate_dem)
+idem_cli_test(simulate_settings)
 idem_unit_test(test_analysis SOURCES unit/analysis/test_fit.cpp unit/analysis/test_measures.cpp
                unit/analysis/test_analyze.cpp DEPENDS idem::analysis)
 idem_cli_test(analyze)
@@ -88,5 +89,8 @@ idem_unit_test(test_coupling SOURCES unit/coupling/test_solid_fraction.cpp unit/
                unit/coupling/test_hydrodynamic_force.cpp unit/coupling/test_coupled_step.cpp DEPENDS idem::coupling)
 idem_unit_test(test_coupling_slow SOURCES unit/coupling/test_coupled_step_slow.cpp DEPENDS idem::coupling LABELS slow)
 idem_unit_test(test_coupling_dkt_slow SOURCES unit/coupling/test_dkt_slow.cpp DEPENDS idem::coupling LABELS slow)
+# The simulate layer, and the one coupled loop (the tool's wet run against CoupledRun).
+idem_unit_test(test_simulate SOURCES unit/simulate/test_simulate.cpp DEPENDS idem::simulate)
+add_dependencies(test_simulate simulate)
 # The regression suite: three small runs against stored references (tests/regression/README.md).
 add_subdirectory(regression)

@@ -1,1 +1,1 @@
-idem_tool(simulate SOURCES main.cpp DEPENDS idem::coupling)
+idem_tool(simulate SOURCES main.cpp DEPENDS idem::simulate)

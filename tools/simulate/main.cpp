@@ -1,5 +1,5 @@
-// simulate: an assembly or a YAML scene -> an H5MD run (dry iDEM; the fluid alone; CFD-iDEM with #7).
-#include "idem/coupling/simulate.hpp"
+// simulate: an assembly or a YAML scene -> an H5MD run (dry iDEM, the fluid alone, or CFD-iDEM).
+#include "idem/simulate/simulate.hpp"
 #include "idem/io/tool.hpp"
 
 int main(int argc, char** argv) {
@@ -14,9 +14,14 @@ int main(int argc, char** argv) {
       "a step beyond the stable limit is refused unless simulate.force_time_step is true. The run stops\n"
       "with exit 3 on NaN, an overlap beyond the level set's band, or energy growing without a source.\n"
       "A scene with a `fluid` section and no grains runs the fluid alone (incompressible Navier-Stokes\n"
-      "on a staggered grid, RK3 with an FFT pressure projection) and writes its fields and RUN.xdmf.";
+      "on a staggered grid, RK3 with an FFT pressure projection) and writes its fields and RUN.xdmf.\n"
+      "Grains in a fluid run CFD-iDEM: the fluid advances every coupling.dem_substeps DEM steps.\n"
+      "A run reads only the settings its kind uses and refuses the others with the reason (e.g. a\n"
+      "coupling section on a dry run); on an assembly, scene.material keys override its material\n"
+      "(recorded in /parameters/overrides). The run's file size is estimated before it starts and\n"
+      "refused beyond simulate.max_output_size.";
   spec.inputs_help = "an assembly (schema idem/assembly) or a YAML scene (keys 'scene' and 'simulate')";
-  spec.sections = {"scene", "simulate"};
+  spec.sections = {"scene", "simulate", "coupling"};
   spec.flags = {{"restart", 0, "CHECKPOINT", "continue from a checkpoint (simulate.checkpoint_interval writes them)"}};
   spec.min_inputs = spec.max_inputs = 1;
   spec.yaml_inputs_are_config = true;
@@ -24,8 +29,10 @@ int main(int argc, char** argv) {
                    "simulate configs/scenes/sphere_on_wall.yaml -o sphere.h5",
                    "simulate M01.h5 --set simulate.checkpoint_interval=10 -o M01.h5   # then: --restart M01.checkpoint.h5",
                    "simulate configs/scenes/cavity_re100.yaml -o cavity.h5 --set simulate.end_time=1"};
-  idem::coupling::SimulateOptions options;
+  idem::simulate::SimulateOptions options;
   return idem::io::run_tool(
-      spec, argc, argv, [&](idem::config::Section& root) { options.read(root); },
-      [&](idem::io::Context& ctx) { idem::coupling::run_simulate(options, ctx); });
+      spec, argc, argv,
+      idem::io::ReadOptionsForInputs(
+          [&](idem::config::Section& root, const std::vector<std::string>& inputs) { options.read(root, inputs); }),
+      [&](idem::io::Context& ctx) { idem::simulate::run_simulate(options, ctx); });
 }

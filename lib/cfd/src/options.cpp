@@ -103,14 +103,6 @@ BoundaryType parse_boundary_type(const std::string& name, const std::string& whe
                         did_you_mean(name, type_names())));
 }
 
-void SimulateOptions::read(Section& root) {
-  Section s = root.section("simulate", "time integration and output");
-  s.read("end_time", end_time, {"s", Range::positive(), "simulated time"});
-  s.read_auto("time_step", time_step,
-              {"s", Range::positive(), "time step; auto: from the stability limits (fluid: cfl, diffusion_number)"});
-  s.read("output_interval", output_interval, {"s", Range::positive(), "time between frames"});
-}
-
 bool FluidOptions::read(Section& scene, bool grid_optional) {
   if (!scene.has("fluid")) {
     scene.skip("fluid");

@@ -16,7 +16,7 @@
 
 namespace idem::cfd {
 
-FluidRunSummary run_fluid(const FluidOptions& fluid, const SimulateOptions& simulate, const std::string& output,
+FluidRunSummary run_fluid(const FluidOptions& fluid, const RunTime& simulate, const std::string& output,
                           const h5::FileInfo& info, FluidDistribution distribution) {
   FluidSolver solver(fluid, distribution);
   const Grid& g = solver.grid();

@@ -69,7 +69,7 @@ void CouplingOptions::read(Section& root) {
   s.read("max_load_ratio", max_load_ratio,
          {"", Range::positive(), "stop (exit 3) when a grain's hydrodynamic force exceeds this many times its weight"});
   s.read_auto("fluid_output_interval", fluid_output_interval,
-              {"s", Range::positive(), "time between fluid snapshots of a wet run; auto: simulate.output_interval"});
+              {"s", Range::positive(), "time between fluid snapshots of a wet run; auto: 50 frames over the run, no closer than simulate.output_interval"});
   s.read("tank_length", tank_length,
          {"d", Range::closed(1, 1e4), "assembly without scene.fluid.box: tank length along x from the back wall"});
   s.read("tank_headroom", tank_headroom,
@@ -163,31 +163,18 @@ const char* kAxis = "xyz";
 
 }  // namespace
 
-CoupledStep::CoupledStep(dem::System& system, const cfd::FluidOptions& fluid, const CouplingOptions& options,
-                         const dem::DemSettings& dem, cfd::FluidDistribution distribution)
+FluidCoupling::FluidCoupling(dem::System& system, const cfd::FluidOptions& fluid, const CouplingOptions& options,
+                             cfd::FluidDistribution distribution)
     : system_(system),
-      owned_engine_(std::make_unique<dem::Engine>(system)),
-      engine_(owned_engine_.get()),
       options_(options),
       fluid_options_(resolved_fluid(fluid, system, options)),
       coverage_(fluid_options_.grid, options.solid_fraction) {
-  init(dem, distribution);
+  init(distribution);
 }
 
-CoupledStep::CoupledStep(dem::System& system, dem::Engine& engine, const cfd::FluidOptions& fluid,
-                         const CouplingOptions& options, const dem::DemSettings& dem,
-                         cfd::FluidDistribution distribution)
-    : system_(system),
-      engine_(&engine),
-      options_(options),
-      fluid_options_(resolved_fluid(fluid, system, options)),
-      coverage_(fluid_options_.grid, options.solid_fraction) {
-  init(dem, distribution);
-}
+FluidCoupling::~FluidCoupling() = default;
 
-CoupledStep::~CoupledStep() = default;
-
-void CoupledStep::init(const dem::DemSettings& dem, cfd::FluidDistribution distribution) {
+void FluidCoupling::init(cfd::FluidDistribution distribution) {
   const cfd::Grid& grid = fluid_options_.grid;
   for (int a = 0; a < 3; ++a)
     if (fluid_options_.gravity[a] != system_.gravity[a])
@@ -222,10 +209,6 @@ void CoupledStep::init(const dem::DemSettings& dem, cfd::FluidDistribution distr
   h_min_ = std::min({grid.spacing(0), grid.spacing(1), grid.spacing(2)});
 
   for (auto& g : system_.grains) g.update_derived();
-  const dem::TimeStep ts = dem::stable_time_step(system_, dem.expected_contact_nodes, dem.safety);
-  dem_critical_ = ts.critical;
-  dem_dt_max_ = ts.chosen;
-  force_dem_step_ = dem.force_time_step;
 
   solver_ = std::make_unique<cfd::FluidSolver>(fluid_options_, distribution);
   if (solver_->distributed()) {
@@ -259,7 +242,7 @@ void CoupledStep::init(const dem::DemSettings& dem, cfd::FluidDistribution distr
   });
 }
 
-void CoupledStep::check_grains_in_box() const {
+void FluidCoupling::check_grains_in_box() const {
   const cfd::Grid& grid = fluid_options_.grid;
   for (std::size_t g = 0; g < system_.grains.size(); ++g) {
     const dem::Grain& grain = system_.grains[g];
@@ -280,7 +263,7 @@ void CoupledStep::check_grains_in_box() const {
   }
 }
 
-double CoupledStep::max_grain_courant(double dt, std::size_t* worst) const {
+double FluidCoupling::max_grain_courant(double dt, std::size_t* worst) const {
   double m = 0;
   for (std::size_t g = 0; g < system_.grains.size(); ++g) {
     const dem::Grain& grain = system_.grains[g];
@@ -295,7 +278,7 @@ double CoupledStep::max_grain_courant(double dt, std::size_t* worst) const {
   return m;
 }
 
-double CoupledStep::stable_time_step() const {
+double FluidCoupling::stable_time_step() const {
   double dt = solver_->stable_time_step();
   const double rho_f = fluid_options_.density;
   const double g = system_.gravity.norm();
@@ -343,7 +326,7 @@ HydrodynamicLoad held_sum(const SolidCoverage& coverage, const CouplingOptions& 
 
 }  // namespace
 
-void CoupledStep::fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::vector<Eigen::Vector3d>& angular) const {
+void FluidCoupling::fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::vector<Eigen::Vector3d>& angular) const {
   const std::size_t n = system_.grains.size();
   momentum.resize(n);
   angular.resize(n);
@@ -357,7 +340,7 @@ void CoupledStep::fluid_momentum(std::vector<Eigen::Vector3d>& momentum, std::ve
   }
 }
 
-HydrodynamicLoad CoupledStep::held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw,
+HydrodynamicLoad FluidCoupling::held_momentum(std::size_t g, const Eigen::Vector3d& dv, const Eigen::Vector3d& dw,
                                             Eigen::Vector3d* held_volume) const {
   const Eigen::Vector3d& centre = system_.grains[g].position;
   return held_sum(
@@ -365,8 +348,8 @@ HydrodynamicLoad CoupledStep::held_momentum(std::size_t g, const Eigen::Vector3d
       [&](const FaceFraction& f, const Eigen::Vector3d& x) { return (dv + dw.cross(x - centre))[f.axis]; }, held_volume);
 }
 
-CoupledStepInfo CoupledStep::advance_fluid(double dt) {
-  CoupledStepInfo info;
+FluidStepInfo FluidCoupling::advance_fluid(double dt) {
+  FluidStepInfo info;
   info.dt = dt;
   try {
     if (!(dt > 0) || !std::isfinite(dt))
@@ -471,45 +454,9 @@ CoupledStepInfo CoupledStep::advance_fluid(double dt) {
   return info;
 }
 
-void CoupledStep::advance_grains(double dt, CoupledStepInfo* info) {
-  if (!(dt > 0) || !std::isfinite(dt))
-    throw NumericalError(cat("coupling: the DEM interval ", dt, " s is not positive and finite"));
-  int n = 1;
-  if (options_.dem_substeps) {
-    n = *options_.dem_substeps;
-    if (dt / n > dem_critical_ && !force_dem_step_)
-      throw ConfigError(cat("coupling.dem_substeps = ", n, " makes the DEM step ", dt / n, " s, beyond its stable limit ",
-                            dem_critical_, " s (2/ω of the stiffest contact); use more sub-steps, 'auto', or "
-                            "simulate.force_time_step: true"));
-  } else if (std::isfinite(dem_dt_max_) && dem_dt_max_ > 0) {
-    n = static_cast<int>(std::max(1.0, std::ceil(dt / dem_dt_max_ * (1.0 - 1e-12))));
-  }
-  const double h = dt / n;
-  Timer timer;
-  for (int k = 0; k < n; ++k) engine_->step(h);
-  for (std::size_t g = 0; g < system_.grains.size(); ++g) {
-    const dem::Grain& grain = system_.grains[g];
-    if (!grain.position.allFinite() || !grain.velocity.allFinite() || !grain.body_momentum.allFinite())
-      throw NumericalError(cat("coupling: step ", steps_, " (t = ", time_, " s): grain ", g,
-                               " has a non-finite state after the DEM sub-steps (", n, " of ", h,
-                               " s; external force ", grain.external_force.transpose(), " N)"));
-  }
-  if (info) {
-    info->dem_substeps = n;
-    info->dem_dt = h;
-    info->seconds_dem = timer.seconds();
-  }
-}
-
-const std::vector<double>& CoupledStep::current_solid_fractions() {
+const std::vector<double>& FluidCoupling::current_solid_fractions() {
   coverage_.update(system_);
   return coverage_.cell_fractions();
-}
-
-CoupledStepInfo CoupledStep::step(double dt) {
-  CoupledStepInfo info = advance_fluid(dt);
-  advance_grains(dt, &info);
-  return info;
 }
 
 namespace {
@@ -525,7 +472,7 @@ std::vector<Eigen::Vector3d> vectors_of(const std::vector<std::array<double, 3>>
 }
 }  // namespace
 
-void CoupledStep::save_state(const h5::Group* gp) const {
+void FluidCoupling::save_state(const h5::Group* gp) const {
   if (!gp) {  // another rank of a distributed fluid: its share of the gather
     solver_->save_state(nullptr);
     return;
@@ -547,7 +494,7 @@ void CoupledStep::save_state(const h5::Group* gp) const {
   g.set_attr("steps", static_cast<long>(steps_));
 }
 
-void CoupledStep::restore_state(const h5::Group& g) {
+void FluidCoupling::restore_state(const h5::Group& g) {
   const std::size_t n = system_.grains.size();
   const auto f = vectors_of(g.read_rows<double, 3>("external_force"));
   const auto t = vectors_of(g.read_rows<double, 3>("external_torque"));

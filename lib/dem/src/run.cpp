@@ -243,95 +243,113 @@ void Runner::check_state(double budget) {
   }
 }
 
-RunSummary Runner::run(const std::string& checkpoint, const std::string& config_text,
-                       const std::function<void(Engine&)>& before_step) {
+std::int64_t Runner::total_steps() const {
+  return static_cast<std::int64_t>(std::ceil(time_.end_time / dt_ - 1e-9));
+}
+
+void Runner::start() {
+  wall_.restart();
+  since_checkpoint_.restart();
+  if (engine_.step_count != 0) return;  // restored: the checkpoint holds t = 0's records
+  engine_.compute_forces(dt_);  // forces and stats at t = 0 for the first frame
+  reduce_step(0);
+  check_overlap();
+  energy0_ = mechanical_energy();
+  // compute_forces advanced the shear histories by one increment; start them afresh.
+  engine_.history().clear();
+  record_frame();
+  record_observables();
+  next_frame_ = 1;
+}
+
+void Runner::advance() {
+  const std::int64_t total = total_steps();
+  // Energy checks use the state at the start of the step: positions and contacts there, and
+  // the velocity there, the mean of the half-step velocities before and after (leapfrog's
+  // v(t − Δt/2) alone is first-order off, which a strong transient shows as spurious growth).
+  const bool checking = (engine_.step_count + 1) % settings_.check_interval == 0;
+  if (checking) {
+    saved_.resize(sys_.grains.size());
+    for_grains(sys_, domain_, [&](int i) {
+      saved_[i] = {sys_.grains[i].position, sys_.grains[i].velocity, sys_.grains[i].body_momentum};
+    });
+  }
+  // Work of external forces and moving walls over this step, at the mid-step velocities.
+  engine_.step(dt_);
+  double external = 0;
+  if (has_external_)
+    for_grains(sys_, domain_, [&](int i) {
+      const Grain& g = sys_.grains[i];
+      external += g.external_force.dot(g.velocity) + g.external_torque.dot(g.angular_velocity);
+    });
+  reduce_step(external);
+  const double ext = power_;
+  // The energy check is taken at the start of this step (synchronized_energy), so it is
+  // compared with the external work up to there, not including this step's.
+  work_at_step_start_ = work_external_;
+  work_external_ += ext * dt_;
+  if (checking) {
+    double in_play = 0;
+    for_grains(sys_, domain_, [&](int i) {
+      const Grain& g = sys_.grains[i];
+      in_play += std::fabs(g.mass * sys_.gravity.dot(saved_[i].position - start_position_[i])) + g.kinetic_energy();
+    });
+    if (domain_) domain_->reduce_sum(&in_play, 1);
+    budget_ = std::max({budget_, in_play + stats_.elastic_energy, std::fabs(energy0_), std::fabs(work_external_)});
+  }
+  max_overlap_ = std::max(max_overlap_, stats_.max_overlap);
+  node_checks_ += stats_.node_checks;
+  check_state(budget_);
+  if (engine_.step_count % settings_.observable_interval == 0) record_observables();
+  // Frames on the output grid, and the end state unless a frame was just written.
+  const bool final_frame =
+      engine_.step_count == total && engine_.time - rec_.frame_time.back() > 0.25 * time_.output_interval;
+  if (engine_.time >= next_frame_ * time_.output_interval - 0.5 * dt_ || final_frame) {
+    record_frame();
+    ++next_frame_;
+  }
+}
+
+bool Runner::checkpoint_due() const {
+  bool due = settings_.checkpoint_interval > 0 && since_checkpoint_.seconds() >= 60.0 * settings_.checkpoint_interval;
+  // Decomposed, rank 0's clock decides for all: it restarts when rank 0 has written the file,
+  // whereas the others' restart when their share of the gathers is done, and a checkpoint that
+  // takes longer to write than the interval would then be due again at once.
+  if (domain_ && settings_.checkpoint_interval > 0) due = domain_->any(domain_->root() && due);
+  return due;
+}
+
+void Runner::save_checkpoint_now(const std::string& path, const std::string& config_text) {
+  save_checkpoint(path, config_text);
+  since_checkpoint_.restart();
+}
+
+RunSummary Runner::finish() {
+  if (domain_) domain_->gather_all(sys_);
   RunSummary sum;
   sum.time_step = dt_;
   sum.critical_step = critical_;
-  const std::int64_t total_steps = static_cast<std::int64_t>(std::ceil(time_.end_time / dt_ - 1e-9));
-  if (engine_.step_count == 0) {
-    engine_.compute_forces(dt_);  // forces and stats at t = 0 for the first frame
-    reduce_step(0);
-    check_overlap();
-    energy0_ = mechanical_energy();
-    // compute_forces advanced the shear histories by one increment; start them afresh.
-    engine_.history().clear();
-    record_frame();
-    record_observables();
-    next_frame_ = 1;
-  }
-  Progress progress("simulate", total_steps - engine_.step_count, "steps");
-  Timer wall, since_checkpoint;
-  while (engine_.step_count < total_steps) {
-    if (before_step) {
-      before_step(engine_);
-      has_external_ = true;
-    }
-    // Energy checks use the state at the start of the step: positions and contacts there, and
-    // the velocity there, the mean of the half-step velocities before and after (leapfrog's
-    // v(t − Δt/2) alone is first-order off, which a strong transient shows as spurious growth).
-    const bool checking = (engine_.step_count + 1) % settings_.check_interval == 0;
-    if (checking) {
-      saved_.resize(sys_.grains.size());
-      for_grains(sys_, domain_, [&](int i) {
-        saved_[i] = {sys_.grains[i].position, sys_.grains[i].velocity, sys_.grains[i].body_momentum};
-      });
-    }
-    // Work of external forces and moving walls over this step, at the mid-step velocities.
-    engine_.step(dt_);
-    double external = 0;
-    if (has_external_)
-      for_grains(sys_, domain_, [&](int i) {
-        const Grain& g = sys_.grains[i];
-        external += g.external_force.dot(g.velocity) + g.external_torque.dot(g.angular_velocity);
-      });
-    reduce_step(external);
-    const double ext = power_;
-    // The energy check is taken at the start of this step (synchronized_energy), so it is
-    // compared with the external work up to there, not including this step's.
-    work_at_step_start_ = work_external_;
-    work_external_ += ext * dt_;
-    if (checking) {
-      double in_play = 0;
-      for_grains(sys_, domain_, [&](int i) {
-        const Grain& g = sys_.grains[i];
-        in_play += std::fabs(g.mass * sys_.gravity.dot(saved_[i].position - start_position_[i])) + g.kinetic_energy();
-      });
-      if (domain_) domain_->reduce_sum(&in_play, 1);
-      budget_ = std::max({budget_, in_play + stats_.elastic_energy, std::fabs(energy0_), std::fabs(work_external_)});
-    }
-    max_overlap_ = std::max(max_overlap_, stats_.max_overlap);
-    sum.node_checks += stats_.node_checks;
-    check_state(budget_);
-    if (engine_.step_count % settings_.observable_interval == 0) record_observables();
-    // Frames on the output grid, and the end state unless a frame was just written.
-    const bool final_frame = engine_.step_count == total_steps &&
-                             engine_.time - rec_.frame_time.back() > 0.25 * time_.output_interval;
-    if (engine_.time >= next_frame_ * time_.output_interval - 0.5 * dt_ || final_frame) {
-      record_frame();
-      ++next_frame_;
-    }
-    // Decomposed, the interrupt is taken in reduce_step on every rank at once, not here.
-    if (domain_) progress.count();
-    else progress.advance();
-    bool due = settings_.checkpoint_interval > 0 && since_checkpoint.seconds() >= 60.0 * settings_.checkpoint_interval;
-    // Decomposed, rank 0's clock decides for all: it restarts when rank 0 has written the file,
-    // whereas the others' restart when their share of the gathers is done, and a checkpoint that
-    // takes longer to write than the interval would then be due again at once.
-    if (domain_ && settings_.checkpoint_interval > 0) due = domain_->any(domain_->root() && due);
-    if (due) {
-      save_checkpoint(checkpoint, config_text);
-      since_checkpoint.restart();
-    }
-  }
-  progress.finish();
-  if (domain_) domain_->gather_all(sys_);
   sum.steps = engine_.step_count;
   sum.simulated = engine_.time;
   sum.frames = static_cast<int>(rec_.frames.size());
-  sum.wall_seconds = wall.seconds();
+  sum.wall_seconds = wall_.seconds();
+  sum.node_checks = node_checks_;
   sum.max_overlap = max_overlap_;
   return sum;
+}
+
+RunSummary Runner::run(const std::string& checkpoint, const std::string& config_text) {
+  start();
+  Progress progress("simulate", total_steps() - engine_.step_count, "steps");
+  while (!done()) {
+    advance();
+    // Decomposed, the interrupt is taken in reduce_step on every rank at once, not here.
+    if (domain_) progress.count();
+    else progress.advance();
+    if (checkpoint_due()) save_checkpoint_now(checkpoint, config_text);
+  }
+  progress.finish();
+  return finish();
 }
 
 void Runner::write(const std::string& path, const h5::FileInfo& info, const RunMetadata& meta) const {
@@ -363,6 +381,7 @@ void Runner::write_into(io::H5mdWriter& w, const RunMetadata& meta) const {
   p.set_attr("mean_sphericity_wadell", meta.mean_sphericity_wadell);
   p.set_attr("mean_roundness", meta.mean_roundness);
   p.set_attr("source", meta.source);
+  if (!meta.overrides.empty()) p.write_strings("overrides", meta.overrides);
   p.set_attr("friction", sys_.material.friction);
   p.set_attr("density", sys_.material.density);
   p.set_attr("normal_stiffness", sys_.material.normal_stiffness);
@@ -411,7 +430,7 @@ void Runner::save_checkpoint(const std::string& path, const std::string& config_
     domain_->gather_histories(gathered);
     histories = &gathered;
     if (!domain_->root()) {
-      if (save_extra) save_extra(nullptr);  // its gathers, matching rank 0's call below
+      if (part_) part_->save(nullptr);  // its gathers, matching rank 0's call below
       return;
     }
   }
@@ -481,9 +500,9 @@ void Runner::save_checkpoint(const std::string& path, const std::string& config_
   r.write("recording/observable_time", rec_.observable_time);
   for (size_t k = 0; k < rec_.observable_names.size(); ++k)
     r.write("recording/observable_" + rec_.observable_names[k], rec_.observable_values[k]);
-  if (save_extra) {
+  if (part_) {
     const h5::Group coupled = r.require_group("coupled");
-    save_extra(&coupled);
+    part_->save(&coupled);
   }
   f.commit();
   log::info("checkpoint at step ", engine_.step_count, " (t = ", engine_.time, " s): ", path);
@@ -555,9 +574,9 @@ void Runner::restore(const std::string& path, const std::string& config_text) {
   rec_.observable_time = r.read<double>("recording/observable_time");
   for (size_t k = 0; k < rec_.observable_names.size(); ++k)
     rec_.observable_values[k] = r.read<double>("recording/observable_" + rec_.observable_names[k]);
-  if (restore_extra) {
+  if (part_) {
     if (!r.has("coupled")) throw SchemaError(cat(path, ": a checkpoint of a dry run, not of this coupled one"));
-    restore_extra(r.group("coupled"));
+    part_->restore(r.group("coupled"));
   } else if (r.has("coupled")) {
     throw SchemaError(cat(path, ": a checkpoint of a coupled (wet) run, not of this dry one"));
   }

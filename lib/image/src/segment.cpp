@@ -127,17 +127,6 @@ std::uint64_t available_memory_bytes() {
   return avail;
 }
 
-std::string format_bytes(double b) {
-  char buf[64];
-  if (b >= 1e9)
-    std::snprintf(buf, sizeof buf, "%.1f GB", b / 1e9);
-  else if (b >= 1e6)
-    std::snprintf(buf, sizeof buf, "%.1f MB", b / 1e6);
-  else
-    std::snprintf(buf, sizeof buf, "%.1f kB", b / 1e3);
-  return buf;
-}
-
 void check_memory(std::uint64_t needed, double memory_limit, const std::string& what) {
   const bool limited = memory_limit > 0;
   const double limit = limited ? memory_limit : static_cast<double>(available_memory_bytes());

@@ -17,7 +17,7 @@ namespace idem::io {
 
 const std::vector<std::string>& all_config_sections() {
   static const std::vector<std::string> kSections = {
-      "synth_ct", "segment", "edt_build", "assemble", "scene", "simulate", "analyze", "sweep"};
+      "synth_ct", "segment", "edt_build", "assemble", "scene", "simulate", "coupling", "analyze", "sweep"};
   return kSections;
 }
 
@@ -89,6 +89,13 @@ int thread_setting(const cli::Parsed& args) {
 
 int run_tool(const ToolSpec& spec, int argc, char** argv, const ReadOptions& read_options,
              const RunTool& run) {
+  return run_tool(
+      spec, argc, argv,
+      ReadOptionsForInputs([&](config::Section& root, const std::vector<std::string>&) { read_options(root); }), run);
+}
+
+int run_tool(const ToolSpec& spec, int argc, char** argv, const ReadOptionsForInputs& read_options,
+             const RunTool& run) {
   log::set_tool_name(spec.name);
   std::vector<cli::Flag> flags = common_flags();
   flags.insert(flags.end(), spec.flags.begin(), spec.flags.end());
@@ -129,7 +136,7 @@ int run_tool(const ToolSpec& spec, int argc, char** argv, const ReadOptions& rea
         if (std::find(spec.sections.begin(), spec.sections.end(), s) == spec.sections.end()) foreign.push_back(s);
       doc.allow_foreign_sections(foreign);
       config::Section root = doc.root();
-      read_options(root);
+      read_options(root, parsed.positional());
       doc.check_unused();
 
       if (parsed.has("print-config")) {

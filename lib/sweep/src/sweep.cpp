@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
+#include <type_traits>
 
 #include "idem/analysis/analyze.hpp"
 #include "idem/core/cli.hpp"
@@ -16,7 +17,7 @@
 #include "idem/core/mpi_env.hpp"
 #include "idem/core/strings.hpp"
 #include "idem/core/timer.hpp"
-#include "idem/coupling/simulate.hpp"
+#include "idem/simulate/simulate.hpp"
 #include "idem/io/tool.hpp"
 
 namespace fs = std::filesystem;
@@ -118,7 +119,10 @@ void run_in_process(const io::ToolSpec& spec, const std::vector<std::string>& fi
   doc.allow_foreign_sections(foreign);
   Options options;
   config::Section root = doc.root();
-  options.read(root);
+  if constexpr (std::is_invocable_v<decltype(&Options::read), Options&, config::Section&, const std::vector<std::string>&>)
+    options.read(root, inputs);
+  else
+    options.read(root);
   doc.check_unused();
   std::vector<std::string> args = inputs;
   args.push_back("--output");
@@ -161,10 +165,10 @@ int run_task(const Task& task, const SweepOptions& options, const std::vector<st
         std::fprintf(stderr, "sweep[%d]: %s: continuing from %s\n", rank, label.c_str(), checkpoint.c_str());
       }
     }
-    io::ToolSpec simulate = spec_named("simulate", {"scene", "simulate"});
-    simulate.flags = {{"restart", 0, "CHECKPOINT", "continue from a checkpoint"}};
-    run_in_process<coupling::SimulateOptions>(simulate, run_files, run_sets, {task.input}, task.output,
-                                              coupling::run_simulate, extra);
+    io::ToolSpec simulate_spec = spec_named("simulate", {"scene", "simulate", "coupling"});
+    simulate_spec.flags = {{"restart", 0, "CHECKPOINT", "continue from a checkpoint"}};
+    run_in_process<simulate::SimulateOptions>(simulate_spec, run_files, run_sets, {task.input}, task.output,
+                                              simulate::run_simulate, extra);
     std::fprintf(stderr, "sweep[%d]: %s: done in %s -> %s\n", rank, label.c_str(), format_duration(timer.seconds()).c_str(),
                  task.output.c_str());
     return 0;

@@ -11,9 +11,9 @@ using namespace idem::cfd;
 
 namespace {
 
-// What simulate reads for the fluid: the time keys, scene.gravity and scene.fluid.
+// What simulate reads for the fluid: scene.gravity and scene.fluid (the time keys are the
+// simulate layer's, tested there).
 struct SceneOptions {
-  SimulateOptions simulate;
   FluidOptions fluid;
   bool wet = false;
 };
@@ -25,7 +25,7 @@ SceneOptions read_scene(const std::string& yaml) {
   doc.merge_text(yaml, "scene.yaml");
   auto root = doc.root();
   SceneOptions o;
-  o.simulate.read(root);
+  root.skip("simulate");
   auto scene = root.section("scene");
   scene.read("gravity", o.fluid.gravity);
   for (const char* key : {"material", "shapes", "grains", "walls"}) scene.skip(key);
@@ -76,8 +76,6 @@ TEST(FluidOptions, ReadsTheDesignScene) {
   EXPECT_EQ(o.fluid.boundaries[face_index(2, 1)].type, BoundaryType::kWall);
   EXPECT_DOUBLE_EQ(o.fluid.boundaries[face_index(2, 1)].velocity[0], 1.0);
   EXPECT_DOUBLE_EQ(o.fluid.gravity[2], -9.81);
-  EXPECT_DOUBLE_EQ(o.simulate.end_time, 0.45);
-  EXPECT_FALSE(o.simulate.time_step.has_value());
 }
 
 TEST(FluidOptions, ADrySceneHasNoFluid) {

@@ -42,7 +42,7 @@ TEST(FluidOutput, RunFileHoldsTheFields) {
   const fs::path dir = scratch("run");
   fs::create_directories(dir);
   const fs::path p = dir / "run.h5";
-  SimulateOptions sim;
+  RunTime sim;
   sim.end_time = 0.5;
   sim.output_interval = 0.2;  // frames at 0, 0.2, 0.4: not at the end time
   const auto summary = run_fluid(small_box(), sim, p.string(), {kRunSchema, kRunSchemaVersion, "test", "a: 1\n", ""});

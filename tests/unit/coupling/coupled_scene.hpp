@@ -1,16 +1,21 @@
 // One sphere in a closed box of fluid, for the coupled-step tests: the sphere's exact signed
 // distance sampled on a level-set grid (coupling_shapes.hpp), no walls for the DEM (the fluid's
-// walls are far), no global damping (it would hide exactly what the tests measure).
+// walls are far), no global damping (it would hide exactly what the tests measure). And the
+// settings of the coupled loop that steps it (coupling::CoupledRun, coupled_run.hpp).
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 #include "coupling_shapes.hpp"
 #include "idem/cfd/options.hpp"
 #include "idem/core/parallel.hpp"
+#include "idem/coupling/coupled_run.hpp"
 #include "idem/dem/system.hpp"
+#include "idem/dem/timestep.hpp"
 
 namespace idem::test {
 
@@ -60,5 +65,33 @@ struct SphereInBox {
     return sys;
   }
 };
+
+// The settings of a coupled run from t = 0 to end_time (s): the DEM's automatic step (simulate.
+// safety of its critical step) and, unless the caller sets coupling.dem_substeps, the automatic
+// fluid step (the whole DEM steps within the coupled stable step); a frame every twentieth of
+// the run (the tests read the state itself).
+inline coupling::WetRunSettings wet_settings(const cfd::FluidOptions& fluid, const coupling::CouplingOptions& options,
+                                             double end_time) {
+  coupling::WetRunSettings s;
+  s.time.end_time = end_time;
+  s.time.output_interval = end_time / 20;
+  s.fluid = fluid;
+  s.coupling = options;
+  return s;
+}
+
+// The same with every fluid step exactly `fluid_step` (s): coupling.dem_substeps = n DEM steps of
+// simulate.time_step = fluid_step / n, n the fewest that keep the DEM step within its automatic
+// one for `system` (dem/timestep.hpp). A run to end_time = N × fluid_step takes N such steps.
+inline coupling::WetRunSettings fixed_fluid_step(const dem::System& system, const cfd::FluidOptions& fluid,
+                                                 const coupling::CouplingOptions& options, double fluid_step,
+                                                 double end_time) {
+  coupling::WetRunSettings s = wet_settings(fluid, options, end_time);
+  const double automatic = dem::stable_time_step(system, s.dem.expected_contact_nodes, s.dem.safety).chosen;
+  const int n = std::max(1, static_cast<int>(std::ceil(fluid_step / automatic * (1 - 1e-12))));
+  s.coupling.dem_substeps = n;
+  s.time.time_step = fluid_step / n;
+  return s;
+}
 
 }  // namespace idem::test

@@ -1,5 +1,7 @@
-// The coupled CFD-iDEM step (coupled_step.hpp): buoyancy and added mass of one sphere against
-// closed forms, the load's decomposition, the `coupling` options and the self-checks.
+// The coupled CFD-iDEM step: the fluid half (FluidCoupling, coupled_step.hpp) as the coupled loop
+// (CoupledRun, coupled_run.hpp) steps it with the DEM. Buoyancy and added mass of one sphere
+// against closed forms, the load's decomposition, the fluid step as whole DEM steps, the
+// `coupling` options and the self-checks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,13 +12,16 @@
 #include "coupled_scene.hpp"
 #include "idem/core/error.hpp"
 #include "idem/core/parallel.hpp"
+#include "idem/coupling/coupled_run.hpp"
 #include "idem/coupling/coupled_step.hpp"
 #include "idem/io/config.hpp"
 
 using namespace idem;
 using namespace idem::coupling;
 using idem::test::kPi;
+using idem::test::fixed_fluid_step;
 using idem::test::SphereInBox;
+using idem::test::wet_settings;
 
 // (a) A neutrally buoyant sphere (ρ_s = ρ_f) at rest in a closed box of fluid at rest. The
 // fluid never sees the hydrostatic pressure (the solver splits it off), so it stays at rest to the
@@ -31,18 +36,20 @@ TEST(CoupledStep, NeutrallyBuoyantSphereStaysPut) {
   scene.density_ratio = 1.0;
   dem::System sys = scene.system();
   const Eigen::Vector3d x0 = sys.grains[0].position;
-  CouplingOptions options;
-  CoupledStep coupled(sys, scene.fluid(), options);
-  const double dt = coupled.stable_time_step();
+  CoupledRun run(sys, wet_settings(scene.fluid(), CouplingOptions{}, 1.0));  // 1 s: beyond the 40 steps
   const int steps = 40;
-  for (int n = 0; n < steps; ++n) coupled.step(dt);
+  double t = 0, dt = 0;
+  for (int n = 0; n < steps; ++n) {
+    dt = run.step().dt;  // the automatic step: whole DEM steps within the coupled stable step
+    t += dt;
+  }
+  const FluidCoupling& coupled = run.coupling();
   const double moved = (sys.grains[0].position - x0).norm();
   const double speed = sys.grains[0].velocity.norm();
   const double fluid_speed = coupled.fluid().max_velocity();
 
   const HydrodynamicLoad eq33 = stress_loads(coupled.coverage(), sys, coupled.fluid())[0];
   const double residual = (eq33.force + sys.grains[0].mass * sys.gravity).norm();
-  const double t = steps * dt;
   const double eq33_drift = 0.5 * residual / sys.grains[0].mass * t * t;
   std::printf("[ figures  ] %d steps of %.3e s: displacement %.3e m, speed %.3e m/s, max fluid speed %.3e m/s; "
               "eq. 33 buoyancy would leave %.3e N (%.2e of the weight) and drift %.3e m (%.2e d)\n",
@@ -52,7 +59,9 @@ TEST(CoupledStep, NeutrallyBuoyantSphereStaysPut) {
   EXPECT_LT(speed, 1e-12 * scene.diameter / t);
   EXPECT_GT(eq33_drift, 1e3 * 1e-12 * scene.diameter);  // the bound tells the two buoyancies apart
   EXPECT_EQ(coupled.step_count(), steps);
+  EXPECT_EQ(run.fluid_steps(), steps);
   EXPECT_NEAR(coupled.time(), t, 1e-12 * t);
+  EXPECT_NEAR(run.time(), t, 1e-12 * t);  // the grains' clock keeps the fluid's
 }
 
 // (b) A sphere denser than the fluid, released from rest, starts with the acceleration of an
@@ -81,12 +90,12 @@ TEST(CoupledStep, DenseSphereStartsWithTheAddedMassAcceleration) {
     SphereInBox scene;
     scene.density_ratio = ratio;
     dem::System sys = scene.system();
-    CoupledStep coupled(sys, scene.fluid(), CouplingOptions{});
-    const double dt = 2e-6;
+    const double dt = 2e-6;  // the fluid step: whole DEM steps within the DEM's automatic one
+    CoupledRun run(sys, fixed_fluid_step(sys, scene.fluid(), CouplingOptions{}, dt, 20 * dt));
     std::vector<double> v;
     v.push_back(sys.grains[0].velocity.z());
     for (int n = 0; n < 20; ++n) {
-      coupled.step(dt);
+      run.step();
       v.push_back(sys.grains[0].velocity.z());
     }
     const double measured = (v[20] - v[8]) / (12 * dt);
@@ -118,11 +127,11 @@ TEST(CoupledStep, AddedMassConvergesWithResolution) {
     scene.cells_per_diameter = cells;
     scene.level_set_cells_per_radius = 16;
     dem::System sys = scene.system();
-    CoupledStep coupled(sys, scene.fluid(), CouplingOptions{});
     const double dt = 2e-6;
+    CoupledRun run(sys, fixed_fluid_step(sys, scene.fluid(), CouplingOptions{}, dt, 20 * dt));
     double v8 = 0;
     for (int n = 0; n < 20; ++n) {
-      coupled.step(dt);
+      run.step();
       if (n == 7) v8 = sys.grains[0].velocity.z();
     }
     const double a = (sys.grains[0].velocity.z() - v8) / (12 * dt);
@@ -137,11 +146,11 @@ TEST(CoupledStep, AddedMassConvergesWithResolution) {
 }
 
 // A sphere resting on a DEM floor (a wall at the fluid box's bottom) in fluid at rest: the DEM
-// sub-cycles through each fluid step with the buoyancy held, and the contact carries the buoyant
-// weight (m − ρ_f V) g. Started at the overlap where one node's spring k_n δ balances it, with
-// the paper's damping, the sphere stays within 1e-3 of a cell of where it was over 20 fluid steps
-// (the fluid step is ~100 DEM steps), and the DEM's total force on it (contact, gravity and the
-// held hydrodynamic load) is below 1e-3 of the buoyant weight.
+// takes its own steps through each (automatic) fluid step with the buoyancy held, and the
+// contact carries the buoyant weight (m − ρ_f V) g. Started at the overlap where one node's
+// spring k_n δ balances it, with the paper's damping, the sphere stays within 1e-3 of a cell of
+// where it was over 20 fluid steps (the fluid step is ~2000 DEM steps), and the DEM's total force
+// on it (contact, gravity and the held hydrodynamic load) is below 1e-3 of the buoyant weight.
 TEST(CoupledStep, SphereOnTheFloorRestsOnItsContact) {
   SphereInBox scene;
   scene.density_ratio = 2.5;
@@ -157,35 +166,39 @@ TEST(CoupledStep, SphereOnTheFloorRestsOnItsContact) {
   sys.grains[0].position.z() = scene.radius() - overlap;
   sys.grains[0].update_derived();
   const Eigen::Vector3d x0 = sys.grains[0].position;
-  CoupledStep coupled(sys, scene.fluid(), CouplingOptions{});
+  CoupledRun run(sys, wet_settings(scene.fluid(), CouplingOptions{}, 1.0));  // 1 s: beyond the 20 steps
+  const FluidCoupling& coupled = run.coupling();
   CoupledStepInfo info;
   double coverage_s = 0, fluid_s = 0, dem_s = 0;
   for (int n = 0; n < 20; ++n) {
-    info = coupled.step(coupled.stable_time_step());
+    info = run.step();
     coverage_s += info.seconds_coverage;
     fluid_s += info.seconds_fluid;
     dem_s += info.seconds_dem;
   }
   std::printf("[ figures  ] wall time per coupled step, one sphere, %d³ cells (8 per d), 1 thread: coverage %.2f ms, "
-              "fluid %.2f ms, DEM %.2f ms (%d sub-steps)\n",
+              "fluid %.2f ms, DEM %.2f ms (%d DEM steps)\n",
               coupled.fluid().grid().cells[0], 1e3 * coverage_s / 20, 1e3 * fluid_s / 20, 1e3 * dem_s / 20,
               info.dem_substeps);
-  coupled.engine().compute_forces(info.dem_dt);
+  dem::Engine& engine = run.runner().engine();
+  engine.compute_forces(info.dem_dt);
   const double moved = (sys.grains[0].position - x0).norm();
-  const double net = coupled.engine().forces()[0].norm();
-  std::printf("[ figures  ] %d DEM sub-steps of %.3e s per fluid step of %.3e s; moved %.3e m (%.2e h); net force "
+  const double net = engine.forces()[0].norm();
+  std::printf("[ figures  ] %d DEM steps of %.3e s per fluid step of %.3e s; moved %.3e m (%.2e h); net force "
               "%.3e N (%.2e of the buoyant weight); hydrodynamic load %.6e N (−ρ_f V g: %.6e N)\n",
               info.dem_substeps, info.dem_dt, info.dt, moved, moved / scene.h(), net, net / buoyant,
               coupled.loads()[0].total().force.z(), 1000.0 * sys.shapes[0].volume * 9.81);
   EXPECT_GT(info.dem_substeps, 10);
-  EXPECT_LE(info.dem_dt, coupled.dem_time_step() * (1 + 1e-12));
+  EXPECT_EQ(info.dem_dt, run.dem_time_step());
   EXPECT_LT(moved, 1e-3 * scene.h());
   EXPECT_LT(net, 1e-3 * buoyant);
 }
 
 // The load's parts: the buoyancy is exactly −ρ_f V g (V the shape's volume), the total is the sum
 // of the three parts and is what the grain carries as its external force; the inertia term is
-// zero when disabled; the DEM sub-step count is the fewest within the DEM's automatic step.
+// zero when disabled. The fluid step is whole DEM steps of the DEM's automatic step (simulate.
+// safety × the critical one): as many as fit in the caller's bound on it, or, without one, in the
+// coupled stable step.
 TEST(CoupledStep, LoadIsTheSumOfItsPartsAndTheDemSubCycles) {
   SphereInBox scene;
   dem::System sys = scene.system();
@@ -196,11 +209,11 @@ TEST(CoupledStep, LoadIsTheSumOfItsPartsAndTheDemSubCycles) {
     dem::System s = sys;
     CouplingOptions o;
     o.internal_inertia = inertia;
-    CoupledStep coupled(s, scene.fluid(), o);
+    CoupledRun run(s, wet_settings(scene.fluid(), o, 1.0));
     const double dt = 2e-5;
     CoupledStepInfo info;
-    for (int n = 0; n < 3; ++n) info = coupled.step(dt);
-    const GrainLoad& load = coupled.loads()[0];
+    for (int n = 0; n < 3; ++n) info = run.step(dt);
+    const GrainLoad& load = run.coupling().loads()[0];
     const Eigen::Vector3d buoyancy = -(1000.0 * s.shapes[0].volume) * s.gravity;
     EXPECT_EQ(load.buoyancy.force, buoyancy);
     EXPECT_EQ(load.buoyancy.torque, Eigen::Vector3d::Zero());
@@ -214,8 +227,17 @@ TEST(CoupledStep, LoadIsTheSumOfItsPartsAndTheDemSubCycles) {
     }
     EXPECT_GT(load.exchange.force.norm(), 0.0);
     EXPECT_GT(load.exchange.torque.norm(), 0.0);
-    EXPECT_EQ(info.dem_substeps, static_cast<int>(std::ceil(dt / coupled.dem_time_step())));
+    const double dem_dt = run.dem_time_step();
+    EXPECT_EQ(dem_dt, 0.25 * run.dem_critical_step());
+    EXPECT_EQ(info.dem_dt, dem_dt);
+    EXPECT_EQ(info.dem_substeps, static_cast<int>(std::floor(dt / dem_dt)));
+    EXPECT_EQ(info.dt, info.dem_substeps * dem_dt);
     EXPECT_GT(info.covered_cells, 200u);
+    const double stable = run.coupling().stable_time_step();
+    info = run.step();
+    EXPECT_EQ(info.dem_substeps, static_cast<int>(std::floor(stable / dem_dt)));
+    EXPECT_GT(info.dem_substeps, 10);
+    EXPECT_NEAR(run.time(), run.coupling().time(), 1e-12 * run.time());  // the two clocks agree
   }
 }
 
@@ -298,7 +320,7 @@ TEST(CoupledStep, RefusesInconsistentInput) {
   SphereInBox scene;
   auto message = [&](dem::System sys, cfd::FluidOptions fluid, CouplingOptions o) -> std::string {
     try {
-      CoupledStep coupled(sys, fluid, o);
+      CoupledRun run(sys, wet_settings(fluid, o, 1e-3));
     } catch (const Error& e) {
       return std::string(dynamic_cast<const NumericalError*>(&e) ? "numerical: " : "config: ") + e.what();
     }
@@ -332,8 +354,8 @@ TEST(CoupledStep, RefusesInconsistentInput) {
 
 // The self-checks of a step: a grain out of the box names the face it crossed, a grain moving
 // more than grain_courant_limit cells per step and a fluid that blew up stop with a
-// NumericalError that names the coupled step; a fixed sub-step count beyond the DEM's critical
-// step is refused.
+// NumericalError that names the fluid step and its time; a DEM step (simulate.time_step) beyond
+// the DEM's critical step is refused unless simulate.force_time_step.
 TEST(CoupledStep, SelfChecksStopWithTheStepAndTheCause) {
   SphereInBox scene;
   auto numerical = [](auto&& f) -> std::string {
@@ -346,35 +368,46 @@ TEST(CoupledStep, SelfChecksStopWithTheStepAndTheCause) {
   };
   {
     dem::System sys = scene.system();
-    CoupledStep coupled(sys, scene.fluid(), CouplingOptions{});
-    coupled.step(1e-5);
+    CoupledRun run(sys, fixed_fluid_step(sys, scene.fluid(), CouplingOptions{}, 1e-5, 1e-3));
+    run.step();
     sys.grains[0].position.z() = -1e-5;
-    const std::string m = numerical([&] { coupled.step(1e-5); });
+    const std::string m = numerical([&] { run.step(); });
     EXPECT_NE(m.find("coupling: step 1 (t = 1e-05 s"), std::string::npos) << m;
     EXPECT_NE(m.find("left the fluid box through face z-"), std::string::npos) << m;
   }
   {
     dem::System sys = scene.system();
-    CoupledStep coupled(sys, scene.fluid(), CouplingOptions{});
+    // A fixed fluid step of 1e-4 s (coupling.dem_substeps): the automatic one would keep within
+    // the grain Courant number.
+    CoupledRun run(sys, fixed_fluid_step(sys, scene.fluid(), CouplingOptions{}, 1e-4, 1e-3));
     sys.grains[0].velocity = Eigen::Vector3d(0, 0, 5.0);  // 5 m/s: 4 cells in 1e-4 s
-    const std::string m = numerical([&] { coupled.step(1e-4); });
+    const std::string m = numerical([&] { run.step(); });
     EXPECT_NE(m.find("grain 0 would move 4"), std::string::npos) << m;
-    EXPECT_NEAR(coupled.stable_time_step(), 0.5 * scene.h() / 5.0, 1e-12);
+    EXPECT_NEAR(run.coupling().stable_time_step(), 0.5 * scene.h() / 5.0, 1e-12);
   }
   {
     dem::System sys = scene.system();
-    CoupledStep coupled(sys, scene.fluid(), CouplingOptions{});
-    coupled.fluid().velocity(0)(3, 4, 5) = std::numeric_limits<double>::quiet_NaN();
-    const std::string m = numerical([&] { coupled.step(1e-5); });
+    CoupledRun run(sys, fixed_fluid_step(sys, scene.fluid(), CouplingOptions{}, 1e-5, 1e-3));
+    run.coupling().fluid().velocity(0)(3, 4, 5) = std::numeric_limits<double>::quiet_NaN();
+    const std::string m = numerical([&] { run.step(); });
     EXPECT_NE(m.find("coupling: step 0"), std::string::npos) << m;
     EXPECT_NE(m.find("not finite"), std::string::npos) << m;
   }
   {
     dem::System sys = scene.system();
-    CouplingOptions o;
-    o.dem_substeps = 1;
-    CoupledStep coupled(sys, scene.fluid(), o);
-    EXPECT_THROW(coupled.step(100 * coupled.dem_critical_step()), ConfigError);
+    WetRunSettings s = wet_settings(scene.fluid(), CouplingOptions{}, 1e-3);
+    const double critical = CoupledRun(sys, s).dem_critical_step();
+    s.time.time_step = 100 * critical;
+    std::string m = "(no error)";
+    try {
+      CoupledRun run(sys, s);
+    } catch (const ConfigError& e) {
+      m = e.what();
+    }
+    EXPECT_NE(m.find("simulate.time_step"), std::string::npos) << m;
+    EXPECT_NE(m.find("beyond the stable limit"), std::string::npos) << m;
+    s.dem.force_time_step = true;
+    EXPECT_NO_THROW({ CoupledRun run(sys, s); });
   }
 }
 

@@ -1,8 +1,10 @@
 // Long validations of the coupled step (label slow): the Stokes drag of a periodic array of
 // spheres against Hasimoto, one sphere settling to its terminal velocity at low Reynolds number
 // against Schiller–Naumann with the Haberman & Sayre wall correction, and a spinning sphere's
-// torque against Stokes'. Each asserts the default imposition (the staircase, threshold 0.15)
-// at 8 cells per diameter; other resolutions and rules are printed when asked:
+// torque against Stokes'. The settling sphere runs in the coupled loop (CoupledRun,
+// coupled_run.hpp); the held spheres (the array, the spinning one) only advance the fluid
+// (FluidCoupling, coupled_step.hpp). Each asserts the default imposition (the staircase,
+// threshold 0.15) at 8 cells per diameter; other resolutions and rules are printed when asked:
 //   IDEM_ARRAY_CELLS=4,8      IDEM_ARRAY_RULES=threshold,blend
 //   IDEM_SETTLING_CELLS=4,8  IDEM_SETTLING_RULES=threshold,blend,interpolated  IDEM_SETTLING_VISCOSITY=1.539e-5
 //   IDEM_SPIN_CELLS=4,8,16   IDEM_SPIN_RULES=threshold,blend   IDEM_FORCING_ITERATIONS=3
@@ -26,6 +28,7 @@
 #include "idem/core/parallel.hpp"
 #include "idem/core/strings.hpp"
 #include "idem/core/timer.hpp"
+#include "idem/coupling/coupled_run.hpp"
 #include "idem/coupling/coupled_step.hpp"
 #include "idem/coupling/drag_laws.hpp"
 
@@ -58,15 +61,16 @@ Settling settle(SphereInBox scene, double end_time, Imposition rule) {
   dem::System sys = scene.system();
   cfd::FluidOptions fluid = scene.fluid();
   fluid.viscous_scheme = "explicit";
-  CoupledStep coupled(sys, fluid, options_for(rule));
+  // The automatic steps: the DEM's, and the fluid's as the whole DEM steps within the coupled
+  // stable step.
+  CoupledRun run(sys, idem::test::wet_settings(fluid, options_for(rule), end_time));
   Settling out;
   std::vector<double> t, v;
   Timer timer;
-  while (coupled.time() < end_time * (1 - 1e-9)) {
-    const double dt = coupled.stable_time_step();
-    out.dt = std::max(out.dt, dt);
-    coupled.step(dt);
-    t.push_back(coupled.time());
+  while (!run.done()) {
+    const CoupledStepInfo info = run.step();
+    out.dt = std::max(out.dt, info.dt);
+    t.push_back(run.time());
     v.push_back(-sys.grains[0].velocity.z());
   }
   out.steps = static_cast<long>(v.size());
@@ -172,7 +176,7 @@ double spinning_torque(double cells, Imposition rule, double end_time, double* s
   sys.grains[0].set_angular_velocity(omega * axis);
   cfd::FluidOptions fluid = scene.fluid();
   fluid.viscous_scheme = "explicit";
-  CoupledStep coupled(sys, fluid, options_for(rule));
+  FluidCoupling coupled(sys, fluid, options_for(rule));
   const double a = scene.radius(), mu = scene.fluid_density * scene.viscosity;
   const double stokes = 8 * kPi * mu * a * a * a * omega;
   double sum = 0;
@@ -243,7 +247,7 @@ ArrayDrag periodic_array_drag(double cells, double box, Imposition rule, double 
   const double target = 1e-3;  // m/s: Re = 0.1
   const double accel = 6 * kPi * mu * a * target * 1.2 / (scene.fluid_density * L * L * L);
   fluid.body_force = {0, 0, accel};
-  CoupledStep coupled(sys, fluid, options_for(rule));
+  FluidCoupling coupled(sys, fluid, options_for(rule));  // held: only the fluid advances
   auto mean_w = [&] {
     const cfd::Field& w = coupled.fluid().velocity(2);
     const auto& n = coupled.fluid().grid().cells;

@@ -32,7 +32,7 @@
 // Contact. The paper's per-node law, k_n = 2 kN/m per node (DESIGN §4), on level-set spheres of
 // 200 nodes; no global damping (it would damp the fluid-driven motion itself) and friction 0.5
 // (the tutorial's). The DEM's automatic step for these 3.7 mg spheres is ~4 µs against fluid
-// steps of 0.1–7 ms: up to ~1900 sub-steps per fluid step, which cost microseconds each against
+// steps of 0.1–7 ms: up to ~1900 DEM steps per fluid step, which cost microseconds each against
 // the fluid's ~0.07 s (0.02 s of DEM in a run), so the DEM is never the limit, and a softer
 // spring would only deepen the overlap at the kiss (~1 % of d at the ~2 cm/s closing speed).
 //
@@ -41,13 +41,14 @@
 // coupled_step.hpp): ~0.07 s per step and 300–700 steps, under a minute on one core;
 // IDEM_DKT_CELLS overrides it. Explicit diffusion (as every coupling validation: Crank–Nicolson
 // relaxes the imposition); at Re ≈ 200 its diffusion number is ~0.01 once the spheres move, so
-// the step is set by the grains' Courant number and the fluid's CFL. IDEM_DKT_DT_FACTOR scales
-// the automatic step; IDEM_DKT_END (s) ends the run earlier or later; IDEM_DKT_INERTIA picks the
-// load's ρ_f d/dt ∫_p u dV term (coupling.internal_inertia): rigid (the default, and what is
-// asserted), fluid or off (min_density_ratio 0.4 then: at its bound 1.4 coupled_step.hpp
-// measured it stable with threshold ½; with the default 0.15, C_m 0.57 puts the bound at 1.57,
-// and the load check stops "off" at step 36). IDEM_DKT_THRESHOLD sets coupling.threshold and
-// IDEM_DKT_SUBTRACT_SHELL=0 turns coupling.subtract_shell_added_mass off (diagnostics only).
+// the step is set by the grains' Courant number and the fluid's CFL. IDEM_DKT_DT_FACTOR (at most
+// 1: the coupled loop keeps within its stable step) scales the automatic step; IDEM_DKT_END (s)
+// ends the run earlier or later; IDEM_DKT_INERTIA picks the load's ρ_f d/dt ∫_p u dV term
+// (coupling.internal_inertia): rigid (the default, and what is asserted), fluid or off
+// (min_density_ratio 0.4 then: at its bound 1.4 coupled_step.hpp measured it stable with
+// threshold ½; with the default 0.15, C_m 0.57 puts the bound at 1.57, and the load check stops
+// "off" at step 36). IDEM_DKT_THRESHOLD sets coupling.threshold and IDEM_DKT_SUBTRACT_SHELL=0
+// turns coupling.subtract_shell_added_mass off (diagnostics only).
 //
 // Tolerances, from the method's known accuracy at this resolution. The staircase imposition
 // puts the no-slip surface half a cell inside the sphere (rigid_velocity.hpp); at Re ≈ 1 the
@@ -93,8 +94,12 @@
 //   −0.001 s, −0.8 %. With the held shell's added mass subtracted (the default now; C_m 0.57):
 //   follower peak −15.7 cm/s at 0.176 s (−13.7 %), first contact 0.182 s (+0.022 s: still FAILS
 //   the ±0.016 s), leader before it −12.8 cm/s (+1.1 %); at 0.1 s both spheres are still 10–12 %
-//   below the reference, so the start is slow by more than the added mass. At 16 cells/d (before
-//   the subtraction): contact +0.0196 s, peak −10.1 %, leader +1.1 %.
+//   below the reference, so the start is slow by more than the added mass. Those figures, and the
+//   table below, sub-cycled the DEM at Δt/n within each fluid step; in the coupled loop as it is
+//   now (the DEM at its own automatic step, each fluid step whole DEM steps of it) the same run
+//   gives peak −15.6 cm/s at 0.176 s (−13.8 %), first contact 0.188 s (+0.028 s: FAILS), leader
+//   before it −13.9 cm/s (+10.0 %); 320 steps. At 16 cells/d (before the subtraction): contact
+//   +0.0196 s, peak −10.1 %, leader +1.1 %.
 //   No run tumbles by 0.25 s: the pair still touches and drifts sideways (0.03–0.14 cm), where
 //   the reference has them side by side at 0.249 s.
 //   Where the delay comes from (c48e010, the defaults; 2026-12-13). It is not the staircase's
@@ -159,6 +164,7 @@
 #include "coupled_scene.hpp"
 #include "idem/core/parallel.hpp"
 #include "idem/core/timer.hpp"
+#include "idem/coupling/coupled_run.hpp"
 #include "idem/coupling/coupled_step.hpp"
 #include "idem/dem/scene.hpp"
 
@@ -290,18 +296,20 @@ DktRun run_dkt(double cells_per_diameter, double leader_z, double end_time, Iner
   options.threshold = env_or("IDEM_DKT_THRESHOLD", options.threshold);
   if (const char* v = std::getenv("IDEM_DKT_SUBTRACT_SHELL")) options.subtract_shell_added_mass = std::atoi(v) != 0;
   if (inertia == InertiaTerm::kOff) options.min_density_ratio = 0.4;  // the bound becomes 1.4 (still stable there)
-  CoupledStep coupled(sys, fluid, options);
+  // The coupled loop (coupled_run.hpp) at the DEM's automatic step; each fluid step is the whole
+  // DEM steps within dt_factor × the coupled stable step (at least one), the last one ending on
+  // end_time.
+  CoupledRun coupled(sys, idem::test::wet_settings(fluid, options, end_time));
   DktRun run;
   run.diameter = scene.diameter;
   Timer timer;
-  while (coupled.time() < end_time * (1 - 1e-9)) {
-    const double dt = std::min(dt_factor * coupled.stable_time_step(), end_time - coupled.time());
-    CoupledStepInfo info = coupled.step(dt);
+  while (!coupled.done()) {
+    const CoupledStepInfo info = coupled.step(dt_factor * coupled.coupling().stable_time_step());
     run.seconds_fluid += info.seconds_coverage + info.seconds_fluid;
     run.seconds_dem += info.seconds_dem;
     run.max_substeps = std::max(run.max_substeps, info.dem_substeps);
-    run.min_dt = std::min(run.min_dt, dt);
-    run.max_dt = std::max(run.max_dt, dt);
+    run.min_dt = std::min(run.min_dt, info.dt);
+    run.max_dt = std::max(run.max_dt, info.dt);
     Sample s;
     s.t = coupled.time();
     const dem::Grain& f = sys.grains.front();

@@ -14,6 +14,7 @@
 
 #include "idem/core/error.hpp"
 #include "idem/core/parallel.hpp"
+#include "idem/core/strings.hpp"
 #include "idem/core/random.hpp"
 #include "idem/image/denoise.hpp"
 #include "idem/image/edt.hpp"
@@ -532,7 +533,7 @@ TEST(Memory, EstimateIsAboutTwelveBytesPerVoxelAndAbsurdVolumesAreRefused) {
   EXPECT_GE(b, 12 * n);
   EXPECT_LE(b, 13 * n);
   EXPECT_GT(image::available_memory_bytes(), 0u);
-  EXPECT_EQ(image::format_bytes(41.2e9), "41.2 GB");
+  EXPECT_EQ(idem::format_bytes(41.2e9), "41.2 GB");
   try {
     image::check_memory(image::segment_peak_bytes({16384, 16384, 16384}), 0, "16384^3 voxels");
     FAIL() << "a 16384^3 volume was accepted";

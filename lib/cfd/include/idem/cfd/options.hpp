@@ -1,5 +1,4 @@
-// Settings of a fluid run: the scene's `fluid` section (DESIGN.md §3) and the `simulate`
-// section's time keys, each read and checked through config::Section so that a misspelt key,
+// Settings of the fluid: the scene's `fluid` section (DESIGN.md §3), read and checked through config::Section so that a misspelt key,
 // a wrong type or an out-of-range value is a ConfigError naming the key, file and line.
 #pragma once
 
@@ -11,15 +10,6 @@
 #include "idem/io/config.hpp"
 
 namespace idem::cfd {
-
-// The `simulate` section (shared with the DEM stage, which will read the same keys).
-struct SimulateOptions {
-  double end_time = 0.45;            // s, simulated time
-  std::optional<double> time_step;   // s; nullopt ("auto"): from the stability limits
-  double output_interval = 1.0e-3;   // s between frames
-
-  void read(config::Section& root);
-};
 
 // The fluid (scene.fluid). Required keys when the section is present: box and cells. The
 // physical keys are those of DESIGN.md §3; the rest are documented extras with defaults.

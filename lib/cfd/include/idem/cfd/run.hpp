@@ -1,12 +1,13 @@
 // The fluid alone, from t = 0 to simulate.end_time, frames every simulate.output_interval
 // (output.hpp): what `simulate SCENE.yaml` runs for a scene with a fluid and no grains
-// (lib/coupling dispatches).
+// (lib/simulate dispatches).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "idem/cfd/options.hpp"
+#include "idem/core/run_time.hpp"
 #include "idem/cfd/solver.hpp"
 #include "idem/io/h5.hpp"
 
@@ -30,7 +31,7 @@ struct FluidRunSummary {
 // Runs the fluid and writes `output` (+ .xdmf). `info` gives the root attributes. kSlabs: over
 // the MPI ranks in z-slabs (solver.hpp), collective; rank 0 writes the file, bit for bit the
 // serial run's.
-FluidRunSummary run_fluid(const FluidOptions& fluid, const SimulateOptions& simulate, const std::string& output,
+FluidRunSummary run_fluid(const FluidOptions& fluid, const RunTime& simulate, const std::string& output,
                           const h5::FileInfo& info, FluidDistribution distribution = FluidDistribution::kSerial);
 
 }  // namespace idem::cfd

@@ -40,6 +40,9 @@ std::string format_duration(double seconds);
 // A number with SI-like suffix: 1234567 -> "1.23M".
 std::string format_count(double value);
 
+// A size in bytes: "41.2 GB", "512.0 MB", "3.0 kB" (decimal units).
+std::string format_bytes(double bytes);
+
 bool starts_with(std::string_view text, std::string_view prefix);
 bool ends_with(std::string_view text, std::string_view suffix);
 

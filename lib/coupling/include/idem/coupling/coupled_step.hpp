@@ -1,6 +1,8 @@
-// One time step of the resolved CFD-iDEM coupling (paper §2.3, eqs. 20–33): the fluid advances
-// by Δt around grains held at their state at t, then the DEM sub-cycles through the same Δt with
-// the hydrodynamic load of that fluid step held constant.
+// The fluid half of a time step of the resolved CFD-iDEM coupling (paper §2.3, eqs. 20–33): the
+// fluid advances by Δt around grains held at their state at t, and gives each grain the
+// hydrodynamic load that the DEM then holds through its own steps of that Δt. FluidCoupling does
+// steps 1–3 below; the loop that alternates them with the DEM (step 4) is CoupledRun's
+// (coupled_run.hpp), the one loop every wet run, validation and benchmark goes through.
 //
 //   1. coverage      the solid fraction of every grain at x(t), q(t) (solid_fraction.hpp)
 //   2. fluid         one RK3 step of cfd::FluidSolver; in each of its three stages the velocity
@@ -9,8 +11,8 @@
 //                    and the projection (eqs. 24–25); the momentum each imposition gives the
 //                    fluid is recorded per grain (eq. 22)
 //   3. load          force and torque on each grain (below)
-//   4. DEM           n sub-steps of dem::Engine over Δt/n with Grain::external_force and
-//                    external_torque set to that load (eq. 20's F_f,p)
+//   4. DEM           (CoupledRun) n steps of the DEM's own step, Δt = n × its step, with
+//                    Grain::external_force and external_torque set to that load (eq. 20's F_f,p)
 //
 // The load. Integrate the fluid's momentum equation over the grain's volume Ω_p, as the
 // immersed-boundary method sees it (fluid fills Ω_p too and the forcing f of eq. 22 holds it to
@@ -107,8 +109,6 @@
 #include "idem/coupling/hydrodynamic_force.hpp"
 #include "idem/coupling/interpolated_velocity.hpp"
 #include "idem/coupling/solid_fraction.hpp"
-#include "idem/dem/engine.hpp"
-#include "idem/dem/run.hpp"
 #include "idem/dem/system.hpp"
 #include "idem/io/config.hpp"
 
@@ -120,8 +120,9 @@ struct CouplingOptions {
   // Fluid cells per grain diameter (the mean equivalent diameter of the grains' shapes); when
   // set it replaces scene.fluid.cells: n_a = max(2, round(L_a · cells_per_diameter / d)).
   std::optional<double> cells_per_diameter;
-  // DEM sub-steps per fluid step; nullopt ("auto"): the fewest that keep the DEM step at or
-  // below its automatic stable step (simulate.safety × 2/ω, dem/timestep.hpp).
+  // DEM steps per fluid step: the fluid step is this many DEM steps (simulate.time_step, or the
+  // DEM's automatic step). nullopt ("auto"): as many as fit in the coupled stable step
+  // (FluidCoupling::stable_time_step) at the start of each fluid step, at least one.
   std::optional<int> dem_substeps;
   Imposition imposition = Imposition::kThreshold;  // partly covered faces (rigid_velocity.hpp)
   // kThreshold: a face moves with the grain when its control volume is at least this solid
@@ -174,12 +175,15 @@ struct CouplingOptions {
   double min_density_ratio = 0.95;   // ρ_s/ρ_f below this (plus 1 without the inertia term): refused
   double max_load_ratio = 1e4;       // NumericalError when |F_hydro| exceeds this × the grain's weight m|g|
   SolidFractionOptions solid_fraction;
-  // Wet runs (wet_run.hpp): seconds between fluid snapshots in the run file (nullopt: the
-  // simulate.output_interval of the grains' frames); and, for an assembly whose scene.fluid has
+  // Wet runs (coupled_run.hpp): seconds between fluid snapshots in the run file (nullopt, "auto":
+  // kAutoFluidFrames over the run, but no closer than the grains' simulate.output_interval: a
+  // fluid frame holds five numbers per cell, a grain frame thirteen per grain); and, for an
+  // assembly whose scene.fluid has
   // no box, the tank around the column: from the back wall to tank_length mean diameters along
   // x (closed there by a DEM wall as well), between the side walls along y, and from the floor
   // to tank_headroom diameters above the top of the column along z.
   std::optional<double> fluid_output_interval;
+  static constexpr double kAutoFluidFrames = 50;
   double tank_length = 60;    // mean grain diameters
   double tank_headroom = 4;   // mean grain diameters
 
@@ -211,41 +215,33 @@ struct GrainLoad {
   }
 };
 
-// What one coupled step did.
-struct CoupledStepInfo {
+// What the fluid half of a coupled step did.
+struct FluidStepInfo {
   double dt = 0;                    // s, the fluid step
   cfd::StepInfo fluid;              // the solver's report
-  int dem_substeps = 0;             // DEM steps taken in it
-  double dem_dt = 0;                // s, each of them
   double max_grain_courant = 0;     // largest (|v| + |ω| r_bound) Δt / h_min over the grains
   std::size_t covered_cells = 0;    // Σ over grains of the cells with solid
-  double seconds_coverage = 0, seconds_fluid = 0, seconds_dem = 0;  // wall time of the phases
+  double seconds_coverage = 0, seconds_fluid = 0;  // wall time of the phases
 };
 
-class CoupledStep {
+class FluidCoupling {
  public:
   // Couples `system` (its shapes, grains, walls, material and gravity) to a fluid with
-  // `fluid`'s settings; owns its DEM engine. `dem` gives the DEM's automatic step (safety,
-  // expected_contact_nodes) and force_time_step. fluid.gravity must be system.gravity.
+  // `fluid`'s settings. fluid.gravity must be system.gravity.
   // ConfigError: bad options, gravity that differs, a grain whose centre lies outside the fluid
   // box, a grain without mass. NumericalError: a grain whose density ratio ρ_s/ρ_f is below the
   // stable bound (see Stability above), naming the grain, its ratio and the bound.
   // distribution: the fluid's (cfd/solver.hpp); kSlabs splits it into z-slabs over the MPI ranks,
   // every rank calling every method in the same order with the same grains (all of them, their
-  // states current: a decomposed DEM gathers them before each fluid step, wet_run.cpp). The
+  // states current: a decomposed DEM gathers them before each fluid step, coupled_run.cpp). The
   // coverage and the loads are then computed on every rank alike, the serial ones bit for bit
   // (rigid_velocity.cpp gathers the covered faces' velocities); ConfigError for the interpolated
   // imposition and the fluid internal-inertia form, which read the fluid per grain.
-  CoupledStep(dem::System& system, const cfd::FluidOptions& fluid, const CouplingOptions& options,
-              const dem::DemSettings& dem = {}, cfd::FluidDistribution distribution = cfd::FluidDistribution::kSerial);
-  // The same on an engine already built over `system` (a dem::Runner's), which then must not
-  // be stepped by anyone else between coupled steps.
-  CoupledStep(dem::System& system, dem::Engine& engine, const cfd::FluidOptions& fluid,
-              const CouplingOptions& options, const dem::DemSettings& dem = {},
-              cfd::FluidDistribution distribution = cfd::FluidDistribution::kSerial);
-  ~CoupledStep();
-  CoupledStep(const CoupledStep&) = delete;
-  CoupledStep& operator=(const CoupledStep&) = delete;
+  FluidCoupling(dem::System& system, const cfd::FluidOptions& fluid, const CouplingOptions& options,
+                cfd::FluidDistribution distribution = cfd::FluidDistribution::kSerial);
+  ~FluidCoupling();
+  FluidCoupling(const FluidCoupling&) = delete;
+  FluidCoupling& operator=(const FluidCoupling&) = delete;
 
   // The largest fluid step (s) now: the solver's (cfl, diffusion_number) and the grains'
   // (grain_courant cells per step at the fastest grain surface; from rest under the grain's
@@ -254,20 +250,14 @@ class CoupledStep {
   // relaxation, unstable beyond about 2 τ_p and inaccurate well before).
   double stable_time_step() const;
 
-  // advance_fluid(dt) then advance_grains(dt). Any NumericalError is rethrown prefixed with the
-  // coupled step and time.
-  CoupledStepInfo step(double dt);
   // Steps 1–3 above: the fluid from t to t + dt around the grains as they are, and the load,
-  // which is also written into each grain's external_force and external_torque. NumericalError:
-  // a non-finite fluid or load, a grain outside the fluid box (naming the face it crossed), a
-  // grain moving more than grain_courant_limit cells in dt, the fluid solver's own checks.
-  CoupledStepInfo advance_fluid(double dt);
-  // Step 4: the DEM through dt in sub-steps, the grains' external load held. ConfigError when a
-  // fixed dem_substeps makes the DEM step exceed its critical step (unless force_time_step).
-  void advance_grains(double dt, CoupledStepInfo* info = nullptr);
+  // which is also written into each grain's external_force and external_torque. NumericalError,
+  // prefixed with the fluid step and its time: a non-finite fluid or load, a grain outside the
+  // fluid box (naming the face it crossed), a grain moving more than grain_courant_limit cells
+  // in dt, the fluid solver's own checks.
+  FluidStepInfo advance_fluid(double dt);
 
   const dem::System& system() const { return system_; }
-  dem::Engine& engine() { return *engine_; }
   const cfd::FluidSolver& fluid() const { return *solver_; }
   cfd::FluidSolver& fluid() { return *solver_; }
   const SolidCoverage& coverage() const { return coverage_; }
@@ -294,12 +284,9 @@ class CoupledStep {
   // stages (the distributed gather of the covered faces included), and in the loads after them.
   double seconds_imposition() const { return seconds_imposition_; }
   double seconds_loads() const { return seconds_loads_; }
-  // The largest DEM step (s) the automatic rule allows, and the critical one.
-  double dem_time_step() const { return dem_dt_max_; }
-  double dem_critical_step() const { return dem_critical_; }
 
  private:
-  void init(const dem::DemSettings& dem, cfd::FluidDistribution distribution);
+  void init(cfd::FluidDistribution distribution);
   void check_grains_in_box() const;
   // The momentum per unit ρ_f (force) and its moment (torque) that a rigid velocity change dv,
   // dw of grain g gives the faces the imposition holds for it (InternalInertia::kRigid), and, when
@@ -311,8 +298,6 @@ class CoupledStep {
   double max_grain_courant(double dt, std::size_t* grain) const;
 
   dem::System& system_;
-  std::unique_ptr<dem::Engine> owned_engine_;
-  dem::Engine* engine_ = nullptr;
   CouplingOptions options_;
   cfd::FluidOptions fluid_options_;  // as given, with cells_per_diameter applied
   std::unique_ptr<cfd::FluidSolver> solver_;
@@ -320,8 +305,6 @@ class CoupledStep {
   InterpolatedImposition interpolated_;  // Imposition::kInterpolated
   std::vector<MomentumExchange> stage_exchange_;  // Σ over the stages of the current fluid step
   std::vector<GrainLoad> loads_;
-  double dem_dt_max_ = 0, dem_critical_ = 0;
-  bool force_dem_step_ = false;
   double h_min_ = 0;
   // The grains' velocities and angular velocities at the start of the last fluid step, and its
   // length (InternalInertia::kRigid).

@@ -23,11 +23,12 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "idem/core/run_time.hpp"
+#include "idem/core/timer.hpp"
 #include "idem/dem/engine.hpp"
 #include "idem/io/config.hpp"
 #include "idem/io/h5.hpp"
@@ -51,12 +52,8 @@ struct DemSettings {
   void read(config::Section& root);
 };
 
-// The time keys (end_time, time_step, output_interval) of the `simulate` section.
-struct TimeSettings {
-  double end_time = 0.45;           // s
-  std::optional<double> time_step;  // s; nullopt: automatic
-  double output_interval = 1e-3;    // s between frames
-};
+// The time span and frame interval (simulate.end_time, time_step, output_interval).
+using TimeSettings = RunTime;
 
 // What a run is, for analyze: written as attributes of /parameters in the run file.
 struct RunMetadata {
@@ -66,6 +63,9 @@ struct RunMetadata {
   double mean_sphericity_wadell = -1;
   double mean_roundness = -1;
   std::string source;              // the assembly or scene file
+  // Settings that replaced the input's own (an assembly's material): "key: value (was value)",
+  // written as /parameters/overrides.
+  std::vector<std::string> overrides;
 };
 
 struct RunSummary {
@@ -91,6 +91,16 @@ struct Recording {
   std::vector<std::vector<double>> observable_values;  // [observable][sample]
 };
 
+// A share of a run's checkpoint kept by another object (the coupled run's fluid and loop).
+// Decomposed, save() is called on every rank (it may gather), with the group on rank 0 and
+// nullptr on the others; restore() on every rank.
+class CheckpointPart {
+ public:
+  virtual ~CheckpointPart() = default;
+  virtual void save(const h5::Group* group) const = 0;
+  virtual void restore(const h5::Group& group) = 0;
+};
+
 class Runner {
  public:
   // `system` is the initial state; `name` names grains in messages (e.g. "M01").
@@ -103,20 +113,35 @@ class Runner {
   // Restores a checkpoint written by a run with the same settings (SchemaError otherwise).
   void restore(const std::string& checkpoint, const std::string& config_text);
 
-  // Runs to end_time. `checkpoint` is the checkpoint path (used when checkpoint_interval > 0),
-  // `config_text` is stored in it. `before_step` (may be empty) is called before each step with
-  // the engine (the coupling sets fluid forces there).
-  RunSummary run(const std::string& checkpoint, const std::string& config_text,
-                 const std::function<void(Engine&)>& before_step = {});
+  // Runs to end_time, with a progress line. `checkpoint` is the checkpoint path (used when
+  // checkpoint_interval > 0), `config_text` is stored in it. start(); advance() until done();
+  // finish().
+  RunSummary run(const std::string& checkpoint, const std::string& config_text);
+
+  // The same run step by step, for a loop that interleaves other work between the DEM steps
+  // (coupling/coupled_run.hpp): start() prepares t = 0 (forces, the first frame and
+  // observables; after a restore, only the clocks); advance() takes one step with its
+  // self-checks, observables and frames; finish() ends the run (decomposed: every rank then has
+  // every grain) and returns its summary.
+  void start();
+  void advance();
+  bool done() const { return engine_.step_count >= total_steps(); }
+  std::int64_t total_steps() const;  // steps to end_time
+  RunSummary finish();
+  // The grains' external_force and external_torque are set by a coupled solver: the energy
+  // check counts their work from the next step on.
+  void hold_external_loads() { has_external_ = true; }
+  // Whether a checkpoint is due by simulate.checkpoint_interval (decomposed: collective, rank
+  // 0's clock decides), and writing one that restarts the clock.
+  bool checkpoint_due() const;
+  void save_checkpoint_now(const std::string& path, const std::string& config_text);
 
   // Writes a checkpoint of the current state (atomically) with `config_text` to check a restart.
   void save_checkpoint(const std::string& path, const std::string& config_text) const;
 
-  // What a coupled run adds to each checkpoint (group /coupled) and reads back in restore().
-  // Decomposed, save_extra is called on every rank (it may gather), with the group on rank 0
-  // and nullptr on the others.
-  std::function<void(const h5::Group*)> save_extra;
-  std::function<void(const h5::Group&)> restore_extra;
+  // What a coupled run adds to each checkpoint (group /coupled) and reads back in restore():
+  // its own state, saved and restored by the object that owns it (CheckpointPart below).
+  void set_checkpoint_part(CheckpointPart* part) { part_ = part; }
 
   // Writes the run (H5MD) with root attributes `info`; /parameters holds `meta`, the material,
   // the time step, and per grain its shape, mass (kg) and equivalent diameter (m).
@@ -127,6 +152,7 @@ class Runner {
 
   const Recording& recording() const { return rec_; }
   Engine& engine() { return engine_; }
+  const Engine& engine() const { return engine_; }
 
   // Decomposes the run over the MPI ranks of `domain` (before run(); null: serial).
   void set_domain(Domain* domain);
@@ -160,6 +186,9 @@ class Runner {
   double budget_ = 0;          // J, the largest energy in play so far (scale of the energy check)
   std::vector<Eigen::Vector3d> start_position_;
   double max_overlap_ = 0;
+  CheckpointPart* part_ = nullptr;
+  std::uint64_t node_checks_ = 0;  // over this process's steps (a restart counts from there)
+  Timer wall_, since_checkpoint_;  // from start()
   bool has_external_ = false;  // external forces are set (a coupled run)
   struct Saved {
     Eigen::Vector3d position, velocity, body_momentum;

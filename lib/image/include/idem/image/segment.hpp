@@ -97,9 +97,6 @@ std::uint64_t segment_peak_bytes(const std::array<std::size_t, 3>& shape, double
 // pages where there is no /proc), capped by a cgroup v2 limit when one is set.
 std::uint64_t available_memory_bytes();
 
-// "41.2 GB", "512.0 MB" (decimal units).
-std::string format_bytes(double bytes);
-
 // Throws IoError("... needs about X, Y available ...") when `needed` exceeds the limit
 // (memory_limit when > 0, else available_memory_bytes()).
 void check_memory(std::uint64_t needed, double memory_limit, const std::string& what);

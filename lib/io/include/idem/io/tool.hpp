@@ -56,10 +56,15 @@ class Context {
 };
 
 using ReadOptions = std::function<void(config::Section& root)>;
+// The same for a tool whose settings depend on its inputs (simulate reads only the sections a run
+// of its input's kind uses): the positional inputs, as given, before they are checked.
+using ReadOptionsForInputs = std::function<void(config::Section& root, const std::vector<std::string>& inputs)>;
 using RunTool = std::function<void(Context&)>;
 
 // Parses, configures and runs a tool; returns the process exit code.
 int run_tool(const ToolSpec& spec, int argc, char** argv, const ReadOptions& read_options,
+             const RunTool& run);
+int run_tool(const ToolSpec& spec, int argc, char** argv, const ReadOptionsForInputs& read_options,
              const RunTool& run);
 
 // The top-level configuration sections of all idem tools, so that one project config can hold
