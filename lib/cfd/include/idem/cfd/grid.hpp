@@ -9,7 +9,7 @@
 //   p(i, j, k)    lives at the centre of cell (i, j, k)                            i in [0, n_x)
 //
 // Index ranges run from −1 (ghost) to n_a + 1 along each axis a. Ghost values carry the
-// boundary conditions (solver.cpp); the interior is what the scheme updates.
+// boundary conditions (lib/cfd/src/boundaries.cpp); the interior is what the scheme updates.
 #pragma once
 
 #include <array>

@@ -45,21 +45,23 @@
 // formed per plane and added in plane order; FFTW plans are deterministic (FFTW_ESTIMATE).
 // Results are bit-identical from run to run for a given thread count.
 //
-// MPI (FluidDistribution::kSlabs, issue 8): the cells split into z-slabs, rank r holding the cell
+// MPI (FluidDistribution::kSlabs): the cells split into z-slabs, rank r holding the cell
 // planes [plane_begin(), plane_end()) that the distributed Poisson solver gives it
 // (poisson_mpi.hpp), with one ghost plane on each side (Field's z window). A rank owns the faces
 // of its planes along x and y, and the z faces [plane_begin(), plane_end()) (the last rank also
 // face n_z); it updates only what it owns, and every field's ghost planes are exchanged with the
 // neighbours after each update that a stencil reads across the cut (the halo: whole padded
-// planes, MPI_Sendrecv). The z boundary conditions are the end ranks'. Every operation is the
-// serial one on the same operands:
+// planes), on a duplicate of MPI_COMM_WORLD that the solver owns, so that no other module's
+// messages can match the solver's. The z boundary conditions are the end ranks'. Every
+// operation is the serial one on the same operands:
 //   - the Crank–Nicolson line solves along z run the serial Thomas recurrences across the ranks,
 //     pipelined over the y rows (the forward sweep passes each row's last value up, the backward
 //     sweep its first value down);
 //   - the projection's Poisson solve is MpiFftPoisson, bit for bit the serial "fft" solver;
 //   - maxima are reduced (exact in any order); sums are formed per plane and the plane sums
 //     gathered and added in plane order;
-// so the velocity and pressure are the serial ones bit for bit at any rank count (cli.fluid_mpi).
+// so the velocity and pressure are the serial ones bit for bit at any rank count
+// (cli.simulate_mpi_wet).
 // Every rank must make the same calls in the same order (the time step, the diagnostics, the
 // output and the checkpoints are collective); pressure(), pressure_gradient() and the other
 // per-cell queries, and writes through velocity(), are for the rank's own planes (one plane
@@ -95,6 +97,9 @@ enum class FluidDistribution {
 };
 
 class MpiFftPoisson;
+namespace detail {
+class SlabComm;
+}
 
 // Where a solver's time went (s, this rank, since construction): for the distributed cost model
 // (bench/mpi_wet_scaling.sh). The rest of step() is the kernels' compute.
@@ -195,13 +200,20 @@ class FluidSolver {
   void cell_pressures(std::vector<double>& out) const;
 
  private:
+  // Defined by concern in lib/cfd/src: solver.cpp (construction), boundaries.cpp (face values,
+  // ghosts, the viscous lines' closures), time_integration.cpp (the RK3 stages, Crank–Nicolson,
+  // the step size), projection.cpp, diagnostics.cpp, checkpoint.cpp; the slabs' messages in
+  // slab_comm.hpp.
   void apply_face_bcs();
   void fill_ghosts();
+  void halo_velocity();
   void fill_pressure_ghosts();
-  void predict(int stage, double dt);
   void build_viscous_lines();
+  void predict(int stage, double dt);
   void solve_viscous(int c, double beta);
   void project_with(double tau);
+  double* poisson_rhs();
+  void poisson_solve();
   std::array<double, 3> max_abs_velocity() const;
   void update_zero_components();
   [[noreturn]] void fail_unstable(const std::string& what, double dt, double umax) const;
@@ -211,23 +223,6 @@ class FluidSolver {
   void clip(std::array<int, 3>& lo, std::array<int, 3>& hi) const;
   bool low_end() const { return kb_ == 0; }
   bool high_end() const { return ke_ == n_[2]; }
-  // Exchanges the ghost planes plane_begin() − 1 and plane_end() with the neighbours.
-  void halo(Field& f) const;
-  void halo_velocity();
-  // The NaN-propagating maximum of v[0 … n) over the ranks, in place.
-  void reduce_max(double* v, int n) const;
-  // Σ of the per-plane values of this rank's planes (plane_begin() … in order), added over all
-  // planes in plane order: the serial sum.
-  double ordered_sum(const std::vector<double>& planes) const;
-  // The Thomas sweeps of solve_viscous along z across the ranks.
-  void solve_z_lines(const void* factors, Field& d, const std::array<int, 3>& lo, const std::array<int, 3>& hi);
-  // The field's planes in the serial padded layout on rank 0 (empty elsewhere); collective.
-  std::vector<double> gather_field(const Field& f) const;
-  // The cell-centred [z][y][x] values (`per_cell` doubles each) of this rank's planes, gathered
-  // in plane order on rank 0; collective.
-  void gather_cells(std::vector<double>& local, std::size_t per_cell) const;
-  double* poisson_rhs();
-  void poisson_solve();
 
   FluidOptions options_;
   Grid grid_;
@@ -242,6 +237,7 @@ class FluidSolver {
   std::unique_ptr<MpiFftPoisson> mpi_poisson_;
   int kb_ = 0, ke_ = 0, rank_ = 0, ranks_ = 1;
   mutable FluidTimes times_;
+  std::unique_ptr<detail::SlabComm> slabs_;  // the exchanges with the other ranks' slabs
   VelocityConstraint constraint_;
   double time_ = 0;
   long steps_ = 0;
