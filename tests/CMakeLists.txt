@@ -88,3 +88,12 @@ idem_unit_test(test_coupling SOURCES unit/coupling/test_solid_fraction.cpp unit/
                unit/coupling/test_hydrodynamic_force.cpp unit/coupling/test_coupled_step.cpp DEPENDS idem::coupling)
 idem_unit_test(test_coupling_slow SOURCES unit/coupling/test_coupled_step_slow.cpp DEPENDS idem::coupling LABELS slow)
 idem_unit_test(test_coupling_dkt_slow SOURCES unit/coupling/test_dkt_slow.cpp DEPENDS idem::coupling LABELS slow)
+# The file contracts (lib/io contracts.hpp) on files made by idem's writers in-process, and on
+# copies broken one way at a time; it links idem::dem to make a real run and checkpoint.
+idem_unit_test(test_contracts SOURCES unit/io/test_contracts.cpp DEPENDS idem::dem)
+# A test helper, not a tool: prints datasets and attributes for the CLI tests' assertions
+# (tests/cli/lib.sh: $H5VALUES), so that no test needs Python.
+add_executable(h5values helpers/h5values.cpp)
+target_link_libraries(h5values PRIVATE idem::io)
+set_target_properties(h5values PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
+idem_cli_test(check_files)

@@ -261,4 +261,26 @@ std::vector<DenseLevelSet> read_level_sets(const std::string& path) {
   });
 }
 
+std::vector<LevelSetHeader> level_set_headers(const std::string& path) {
+  return guarded(path, [&] {
+    openvdb::io::File file = open_file(path);
+    std::vector<LevelSetHeader> out;
+    openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
+    for (const auto& g : *grids) {
+      LevelSetHeader h;
+      h.name = g->getName();
+      h.value_type = g->valueType();
+      h.level_set_class = g->getGridClass() == openvdb::GRID_LEVEL_SET;
+      if (auto unit = g->getMetadata<openvdb::StringMetadata>(kUnitKey)) h.unit = unit->value();
+      if (auto sp = g->getMetadata<openvdb::DoubleMetadata>(kSpacingKey)) h.spacing = sp->value();
+      h.has_origin = static_cast<bool>(g->getMetadata<openvdb::Vec3DMetadata>(kOriginKey));
+      h.has_dense_dims = static_cast<bool>(g->getMetadata<openvdb::Vec3IMetadata>(kDimsKey));
+      if (auto id = g->getMetadata<openvdb::Int64Metadata>(kIdKey)) h.grain_id = id->value();
+      out.push_back(std::move(h));
+    }
+    file.close();
+    return out;
+  });
+}
+
 }  // namespace idem::io

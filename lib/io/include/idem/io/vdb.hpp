@@ -1,4 +1,4 @@
-// grains.vdb: the grains' level sets as OpenVDB narrow-band FloatGrids (../shared/DESIGN.md §3).
+// grains.vdb: the grains' level sets as OpenVDB narrow-band FloatGrids (docs/file-formats.md).
 //
 // One grid per grain, named "grain_<id>", class GRID_LEVEL_SET, negative inside. The file works
 // in OpenVDB's own units, voxels: each grid's transform is a unit scale plus a translation (index
@@ -84,5 +84,20 @@ DenseLevelSet read_level_set(const std::string& path, const std::string& name);
 
 // All grids of a file, in file order.
 std::vector<DenseLevelSet> read_level_sets(const std::string& path);
+
+// What a .vdb file says about each of its grids, from the grid metadata alone (no voxel is
+// read), for checking a file against its contract (contracts.hpp).
+struct LevelSetHeader {
+  std::string name;               // "grain_17"
+  std::string value_type;         // OpenVDB's name of the value type: "float" for idem's grids
+  bool level_set_class = false;   // grid class GRID_LEVEL_SET
+  std::string unit;               // metadata "unit": "voxel" for idem's grids, "" when absent
+  double spacing = 0;             // m, metadata "idem_spacing"; 0 when absent
+  bool has_origin = false;        // metadata "idem_origin" (Vec3d, m) present
+  bool has_dense_dims = false;    // metadata "idem_dense_dims" (Vec3i) present
+  std::int64_t grain_id = -1;     // metadata "idem_grain_id"; -1 when absent
+};
+// In file order. IoError if the file is missing or not a VDB file.
+std::vector<LevelSetHeader> level_set_headers(const std::string& path);
 
 }  // namespace idem::io

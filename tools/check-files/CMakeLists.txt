@@ -1,0 +1,1 @@
+idem_tool(check-files SOURCES main.cpp DEPENDS idem::io)
