@@ -1,4 +1,4 @@
-// bench_cfd: the lid-driven cavity as a benchmark (../shared/DESIGN.md §5: time against error,
+// bench_cfd: the lid-driven cavity as a benchmark (bench/README.md: time against error,
 // measured on the same run). Not a test: bench/cavity_vs_icofoam.sh drives it, beside OpenFOAM's
 // icoFoam on the same grids, and writes the CSV files.
 //
@@ -45,10 +45,9 @@ struct Curve {
 
 // Ghia et al. (1982), Table I and II: {y, u} and {x, v} at Re 100 (columns 1, 4) or 1000 (2, 5).
 std::pair<Curve, Curve> ghia(double re) {
-  std::ifstream in(std::string(IDEM_SOURCE_DIR) + "/../shared/reference/ghia1982_cavity.csv");
-  if (!in) in.open(std::string(IDEM_SOURCE_DIR) + "/tests/data/ghia1982_cavity.csv");
+  std::ifstream in(std::string(IDEM_SOURCE_DIR) + "/tests/data/ghia1982_cavity.csv");
   if (!in) {
-    std::fprintf(stderr, "bench_cfd: cannot read ghia1982_cavity.csv\n");
+    std::fprintf(stderr, "bench_cfd: cannot read tests/data/ghia1982_cavity.csv\n");
     std::exit(2);
   }
   Curve u, v;

@@ -12,6 +12,9 @@ for m in 01 20; do
   expect_rc 0 "simulate M$m for 0.03 s"
 done
 
+check_contract "grains.h5, the assemblies and the runs" grains.h5 assemblies/M01.h5 assemblies/M20.h5 \
+  runs/M01_dry.h5 runs/M20_dry.h5
+
 run "$BIN/analyze" runs/M01_dry.h5 runs/M20_dry.h5 -o results
 expect_rc 0 "analyze two runs"
 expect_err "M01_dry (dry, M1" "the log names each run"
@@ -23,6 +26,7 @@ for f in results/*.png; do
   [ "$(head -c 4 "$f" | tail -c 3)" = "PNG" ] && pass "$f is a PNG" || fail "$f is not a PNG"
 done
 ls -a results | grep -q '\.part-' && fail "temporaries left in results/" || pass "no temporaries left"
+check_contract "the ParaView series and their .xdmf" results/M01_dry.paraview.h5 results/M20_dry.paraview.h5
 
 # runout.csv: the contract's columns first, one row per run, finite numbers.
 head -n 1 results/runout.csv | grep -q '^run,morphology,condition,mean_sphericity,mean_roundness,friction,x_disp,z_disp,runout' \

@@ -2,15 +2,15 @@
 # VTK's vtkXdmfReader ("XDMF Reader") and, where present, the Xdmf3 reader (ParaView's default
 # for .xdmf) — with every frame's time, the grains as points at the run's positions, and the
 # velocity, speed and initial height of each. The expected values come from the run file itself
-# (h5dump). Needs ParaView's Python (Debian: paraview + python3-paraview); without it the test
-# reports skip (exit 77).
+# (the test helper h5values). Needs ParaView's Python (Debian: paraview + python3-paraview); without
+# it the test reports skip (exit 77, CTest's SKIP_RETURN_CODE for it); cli.analyze checks the series
+# against its contract (check-files) without it.
 source "$(dirname "$0")/lib.sh"
 READER=$(xdmf_reader)
 if [ -z "$READER" ]; then
   echo "skip: no XDMF reader (apt-get install paraview python3-paraview; see scripts/peer-packages.txt)"
   exit 77
 fi
-if ! command -v h5dump >/dev/null; then echo "skip: no h5dump (apt-get install hdf5-tools)"; exit 77; fi
 
 # Four spheres, two thrown sideways over two at rest: positions and speeds change every frame.
 cat > balls.yaml <<'EOY'
@@ -33,10 +33,8 @@ expect_rc 0 "simulate four spheres for 0.01 s"
 run "$BIN/analyze" -q runs/balls.h5 -o results
 expect_rc 0 "analyze the run"
 for f in results/balls.xdmf results/balls.paraview.h5; do [ -s $f ] && pass "wrote $f" || fail "no $f"; done
-for d in position velocity; do
-  h5dump -m "%.17g" -y -w 0 -d /particles/grains/$d/value -o $d.txt runs/balls.h5 >/dev/null
-done
-h5dump -m "%.17g" -y -w 0 -d /particles/grains/position/time -o time.txt runs/balls.h5 >/dev/null
+for d in position velocity; do "$H5VALUES" runs/balls.h5 /particles/grains/$d/value > $d.txt; done
+"$H5VALUES" runs/balls.h5 /particles/grains/position/time > time.txt
 cat > read.py <<'EOP'
 import math, sys
 from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as S

@@ -10,6 +10,9 @@ expect_rc 0 "edt-build on data_samples/sand_ct/truth.h5"
   || fail "missing out/grains.h5 or out/grains.vdb"
 expect_err ": 200 grains," "all 200 grains of the sample built"
 expect_err "mean sphericity Krumbein" "summary line with the mean sphericities"
+check_contract "grains.h5 and grains.vdb" out/grains.h5
+head -n 1 out/grains_sizes.csv | grep -qx 'id,voxel_count,equivalent_diameter,diameter_voxels,touches_edge,status,reason' \
+  && pass "grains_sizes.csv header" || fail "grains_sizes.csv header: $(head -n 1 out/grains_sizes.csv)"
 leftover=$(ls -a out | grep -c '\.part-')
 [ "$leftover" -eq 0 ] && pass "no temporaries left" || fail "temporaries left in out/: $(ls -a out)"
 

@@ -1,5 +1,6 @@
 # simulate runs a fluid-only scene (configs/scenes/cavity_re100.yaml) from the command line,
-# writes its fields and an .xdmf, and refuses bad scenes with the right exit codes.
+# writes its fields and an .xdmf (meeting the contract of a run file), and refuses bad scenes with
+# the right exit codes.
 source "$(dirname "$0")/lib.sh"
 SCENE="$SRC/configs/scenes/cavity_re100.yaml"
 SHORT=(--set simulate.end_time=0.5 --set simulate.output_interval=0.25
@@ -13,30 +14,23 @@ expect_err "fluid: 32 x 1 x 32 cells" "run summary on stderr"
 ls -a runs | grep -q '\.part-' && fail "a temporary was left" || pass "no temporary left"
 grep -q 'CollectionType="Temporal"' runs/cavity.xdmf && pass "xdmf is a temporal collection" || fail "xdmf content"
 [ "$(grep -c '<Time Value=' runs/cavity.xdmf)" -eq 3 ] && pass "three frames (0, 0.25, 0.5 s)" || fail "frame count"
-if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
-  /usr/bin/python3 - runs/cavity.h5 >out.txt 2>err.txt <<'EOP'
-import sys, h5py
-f = h5py.File(sys.argv[1], "r")
-v = f["fields/fluid/velocity/value"]; p = f["fields/fluid/pressure/value"]; e = f["fields/fluid/void_fraction/value"]
-assert v.shape == (3, 32, 1, 32, 3), v.shape
-assert p.shape == (3, 32, 1, 32) and e.shape == p.shape, (p.shape, e.shape)
-assert list(f["fields/fluid/velocity/time"][...]) == [0.0, 0.25, 0.5]
-assert abs(f["fields/fluid/velocity"].attrs["spacing"][0] - 1 / 32) < 1e-15
-assert f.attrs["schema"] == "idem/run" and "scene:" in f.attrs["config"]
-assert v[2, 31, 0, 16, 0] > 0.3, "the lid drags the fluid"
-print("fields ok")
-EOP
-  RC=$?; expect_rc 0 "h5 holds the fields with their shapes (h5py)"
-else
-  grep -q void_fraction runs/cavity.h5 && pass "h5 names the fields" || fail "h5 lacks the fields"
-fi
-if [ -x /usr/bin/python3 ] && [ -f "$SRC/../shared/tools/check-h5" ] && /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
-  run /usr/bin/python3 "$SRC/../shared/tools/check-h5" runs/cavity.h5
-  expect_rc 0 "check-h5 accepts the run"
-  expect_out "cavity.h5: ok" "check-h5 says ok"
-else
-  echo "skip: check-h5 or h5py not available"
-fi
+# The run file meets the contract of a fluid-only run (its .xdmf included), and holds the
+# fields with their shapes, times and spacing; the lid drags the fluid.
+check_contract "the fluid-only run and its .xdmf" runs/cavity.h5
+H=runs/cavity.h5
+[ "$("$H5VALUES" --shape $H /fields/fluid/velocity/value)" = "3 32 1 32 3" ] && pass "velocity [3][32][1][32][3]" \
+  || fail "velocity shape $("$H5VALUES" --shape $H /fields/fluid/velocity/value)"
+for f in pressure void_fraction; do
+  [ "$("$H5VALUES" --shape $H /fields/fluid/$f/value)" = "3 32 1 32" ] && pass "$f [3][32][1][32]" || fail "$f shape"
+done
+[ "$("$H5VALUES" $H /fields/fluid/velocity/time | paste -sd ' ')" = "0 0.25 0.5" ] && pass "frames at 0, 0.25, 0.5 s" \
+  || fail "frame times $("$H5VALUES" $H /fields/fluid/velocity/time | paste -sd ' ')"
+claims < <("$H5VALUES" --attr spacing $H /fields/fluid/velocity | awk 'NR == 1 { d = $1 - 1 / 32 }
+  END { print (NR == 3 && d < 1e-15 && d > -1e-15 ? "ok" : "FAIL"), "spacing attribute: 3 values, x spacing 1/32 m" }')
+[ "$("$H5VALUES" --attr schema $H)" = idem/run ] && pass "schema idem/run" || fail "schema"
+"$H5VALUES" --attr config $H | grep -q 'scene:' && pass "the resolved scene recorded in 'config'" || fail "config attribute"
+claims < <("$H5VALUES" --at 2,31,0,16 $H /fields/fluid/velocity/value | awk '{ u = $1 }
+  END { print (NR == 1 && u > 0.3 ? "ok" : "FAIL"), "the lid drags the fluid: u below the lid at 0.5 s =", u, "m/s" }')
 
 run "$BIN/simulate" "$SCENE" --print-config
 expect_rc 0 "print-config with a fluid"

@@ -34,11 +34,10 @@ skipped=$(echo "$summary" | sed -n 's/.* \([0-9]*\) skipped (.*/\1/p')
 [ -n "$skipped" ] && [ "$skipped" -ge 1 ] && pass "$skipped labels skipped, counted in the summary line" \
   || fail "no skipped labels counted: $summary"
 # The report: /skipped/{id, voxel_count, reason}, one reason per skipped label.
-h5col() {  # FILE DATASET: one value per line
-  h5dump -m '%.17g' -y -w 0 -d "$2" "$1" 2>/dev/null |
-    awk '/DATA \{/{f=1; next} f && /^ *\}/{exit} f {gsub(/,/, " "); for (i = 1; i <= NF; i++) print $i}'
+h5col() {  # FILE DATASET: one value per line (the test helper h5values)
+  "$H5VALUES" "$1" "$2" | tr ' ' '\n'
 }
-reasons=$(h5dump -y -w 0 -d /skipped/reason g_5e-6/grains.h5 | grep -o '"[^"]*"' | grep -c -E 'min_voxels|min_diameter|build failed')
+reasons=$("$H5VALUES" g_5e-6/grains.h5 /skipped/reason | grep -c -E 'min_voxels|min_diameter|build failed')
 [ "$reasons" -eq "$skipped" ] && pass "grains.h5 /skipped gives a reason for each of the $skipped" \
   || fail "/skipped has $reasons recognised reasons for $skipped skipped labels"
 [ "$(h5col g_5e-6/grains.h5 /skipped/id | wc -l)" -eq "$skipped" ] && pass "/skipped/id lists them" || fail "/skipped/id count"
@@ -48,7 +47,15 @@ rows=$(($(wc -l < g_5e-6/grains_sizes.csv) - 1))
 [ -s g_5e-6/grains_sizes.png ] && pass "grains_sizes.png written" || fail "no grains_sizes.png"
 expect_err "d50" "the summary gives the size percentiles"
 
-# 5 µm against 50 µm: the same labels, the same grains in voxel units.
+check_contract "the labels, grains and level sets at 5 and 50 µm" labels_5e-6.h5 labels_50e-6.h5 g_5e-6/grains.h5 g_50e-6/grains.h5
+# 5 µm against 50 µm: the same labels, the same grains in voxel units (the columns compared are
+# those of every grain built).
+for h in 5e-6 50e-6; do
+  [ "$(h5col g_$h/grains.h5 /grains/volume | wc -l)" -eq "$built" ] && pass "grains.h5 at $h m has $built volumes" \
+    || fail "grains.h5 at $h m: $(h5col g_$h/grains.h5 /grains/volume | wc -l) volumes for $built grains"
+done
+[ "$(h5col labels_5e-6.h5 /grains/voxel_count | wc -l)" -eq "$rows" ] && pass "labels.h5 lists the $rows labels" \
+  || fail "labels.h5 lists $(h5col labels_5e-6.h5 /grains/voxel_count | wc -l) labels, grains_sizes.csv $rows"
 if cmp -s <(h5col labels_5e-6.h5 /grains/voxel_count) <(h5col labels_50e-6.h5 /grains/voxel_count); then
   pass "segment gives the same labels at 5 and 50 µm"
 else fail "segment's labels depend on the voxel size"; fi
@@ -74,4 +81,5 @@ head -1 asm/series.csv | grep -q "in_band" && pass "series.csv reports the selec
 run "$BIN/simulate" asm/M01.h5 --set simulate.end_time=0.02 -o runs/M01_dry.h5
 expect_rc 0 "a short dry run of M01"
 [ -s runs/M01_dry.h5 ] && pass "run file written" || fail "no run file"
+check_contract "the assemblies and the run" asm/M01.h5 asm/M20.h5 runs/M01_dry.h5
 finish

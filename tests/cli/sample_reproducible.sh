@@ -16,6 +16,7 @@ for threads in 1 0; do
 done
 if diff -r again_1 again_0 >diff.txt; then pass "1 and all threads give byte-identical files, truth.h5 included"
 else fail "thread count changes the files: $(head -3 diff.txt)"; fi
+check_contract "the committed and the regenerated truth.h5" "$sample/truth.h5" again_1/truth.h5
 n=$(ls "$sample/slices" | grep -c '\.tif$')
 [ "$n" -ge 100 ] && pass "$n slices" || fail "only $n slices"
 size=$(du -sk "$sample" | cut -f1)

@@ -16,10 +16,11 @@ porosity=$(sed -n 's/.* porosity \([0-9.]*\) .*/\1/p' err.txt)
 awk -v p="$porosity" 'BEGIN { exit !(p > 0.44 && p < 0.50) }' && pass "porosity $porosity (truth 0.468)" \
   || fail "porosity '$porosity'"
 
-# labels.h5 reads back through the schema check: edt-build's reader is io::read_labels; here the
-# file's root attributes are spot-checked through the strings HDF5 stores.
-grep -q "idem/labels" out1/labels.h5 && pass "schema attribute present" || fail "no idem/labels schema"
-grep -q "voxel_size: 4e-05" out1/labels.h5 && pass "resolved config recorded" || fail "config not recorded"
+# labels.h5 meets its contract (the counts of /grains/voxel_count against the volume included),
+# and records the resolved settings.
+check_contract "labels.h5" out1/labels.h5
+"$H5VALUES" --attr config out1/labels.h5 | grep -q "voxel_size: 4e-05" && pass "resolved config recorded" \
+  || fail "config not recorded"
 
 run "$BIN/segment" -q "$sample/slices" --voxel-size 40e-6 --threads 2 -o out2/labels.h5
 expect_rc 0 "segment the sample (2 threads)"

@@ -6,6 +6,7 @@ scenes="$SRC/configs/scenes"
 run "$BIN/simulate" -q "$scenes/sphere_on_wall.yaml" -o sphere.h5
 expect_rc 0 "sphere on a wall"
 [ -f sphere.h5 ] && pass "run file written" || fail "no run file"
+check_contract "the run of a scene" sphere.h5
 
 # A bad scene: unknown shape, missing grains.h5, grains overlapping beyond the band at t = 0.
 run "$BIN/simulate" "$scenes/sphere_on_wall.yaml" --set 'scene.grains[0].shape=bal' -o bad.h5
@@ -42,6 +43,7 @@ kill -9 $pid 2>/dev/null
 wait $pid 2>/dev/null
 if [ -f killed.checkpoint.h5 ] && [ ! -f killed.h5 ]; then
   pass "killed after a checkpoint, before the end"
+  check_contract "the checkpoint" killed.checkpoint.h5
   run "$BIN/simulate" -q "$scenes/mixed_shapes.yaml" --set simulate.end_time=0.2 --restart killed.checkpoint.h5 -o other.h5
   expect_rc 2 "restart with other settings"
   expect_err "written with other settings" "other settings are refused"

@@ -26,6 +26,7 @@ h5diff -q serial.h5 mpi.h5 /parameters >/dev/null 2>&1 && pass "/parameters iden
 h5diff -q -p 1e-12 serial.h5 mpi.h5 /observables >/dev/null 2>&1 \
   && pass "/observables within 1e-12 relative" || fail "/observables differ: $(h5diff -p 1e-12 serial.h5 mpi.h5 /observables 2>&1 | head -5)"
 ls -a | grep -q '\.part-' && fail "a temporary was left" || pass "no temporary left"
+check_contract "the run rank 0 wrote" mpi.h5
 
 # Slabs along x re-cut at every list rebuild (decomposition_axes x, rebalance_tolerance 0): grains
 # move between slabs whose bounds change under them; still the serial trajectories.

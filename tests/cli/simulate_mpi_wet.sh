@@ -48,6 +48,7 @@ for n in 2; do  # (3 ranks, checked by hand, also bit for bit; on 2 cores they t
     && pass "wet on $n ranks: /observables within 1e-12 relative" || fail "wet on $n ranks: /observables differ"
 done
 ls -a | grep -q '\.part-' && fail "a temporary was left" || pass "no temporary left"
+check_contract "the decomposed wet run and its .xdmf" wet2.h5
 
 # Checkpoints of a decomposed wet run: rank 0 writes the serial checkpoint (the fluid gathered);
 # a restart on 2 ranks or on 1 ends where the uninterrupted run does.

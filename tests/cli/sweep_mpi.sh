@@ -50,6 +50,7 @@ cmp -s <(sed 's/,[^,]*$//' serial/results/runout.csv) <(sed 's/,[^,]*$//' mpi/re
   && pass "results/runout.csv identical to serial but for the run paths" || fail "results/runout.csv differs"
 [ "$(wc -l < mpi/results/runout.csv)" -eq 5 ] && pass "runout.csv has four rows" || fail "runout.csv rows"
 ls -aR mpi | grep -q '\.part-' && fail "a temporary was left" || pass "no temporary left"
+check_contract "the sweep's runs" mpi/runs/M01_dry.h5 mpi/runs/M20_dry.h5 mpi/runs/M01_wet.h5 mpi/runs/M20_wet.h5
 
 # Resuming: the finished runs are kept, analyze runs again.
 run mpirun -n 2 "$BIN/sweep" --threads 1 --assemblies assemblies --morphologies '[1,20]' --end-time $END \

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,12 @@ struct Ghia {
   std::vector<double> y, u100, u1000, x, v100, v1000;
 };
 
-// The table from ../shared/reference when it is there, else the copy in tests/data.
+// The table in tests/data (Ghia's Tables I and II); std::runtime_error, which fails the test, when
+// it is missing or short: without it every comparison would pass against nothing.
 inline Ghia load_ghia() {
-  std::ifstream in(std::string(IDEM_SOURCE_DIR) + "/../shared/reference/ghia1982_cavity.csv");
-  if (!in) in.open(std::string(IDEM_SOURCE_DIR) + "/tests/data/ghia1982_cavity.csv");
+  const std::string path = std::string(IDEM_SOURCE_DIR) + "/tests/data/ghia1982_cavity.csv";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
   Ghia g;
   std::string line;
   while (std::getline(in, line)) {
@@ -35,6 +38,7 @@ inline Ghia load_ghia() {
     g.v100.push_back(c[4]);
     g.v1000.push_back(c[5]);
   }
+  if (g.y.size() < 17) throw std::runtime_error(path + ": " + std::to_string(g.y.size()) + " rows, expected Ghia's 17");
   return g;
 }
 

@@ -5,8 +5,8 @@
 // cm²/s, g = 981 cm/s², released from rest on the box's axis at z = 3.5 cm (the follower) and
 // 3.16 cm (the leader), 2.04 d apart. Re = |w| d/ν reaches ~250.
 //
-// The reference (../shared/reference/glowinski_dkt_pos.txt, _vel.txt, A. Hager's digitisation
-// of Glowinski's curves for the tutorial's octave/postproc.m; a copy in tests/data). Its
+// The reference (tests/data/glowinski_dkt_pos.txt and _vel.txt, A. Hager's digitisation of
+// Glowinski's curves for the tutorial's octave/postproc.m). Its
 // position curves put the follower at 5.0 cm and the leader at 4.50 cm at t = 0; postproc.m
 // shifts both simulated spheres by the one offset 5 − z_follower(0) to overlay them. The curves
 // are self-consistent under one common offset (positions = time integrals of the velocities
@@ -29,7 +29,7 @@
 // changes by more than that relative offset, and the tumbling after the kiss has a seed.
 // IDEM_DKT_OFFSET (cm) sets that offset.
 //
-// Contact. The paper's per-node law, k_n = 2 kN/m per node (DESIGN §4), on level-set spheres of
+// Contact. The paper's per-node law, k_n = 2 kN/m per node (its default), on level-set spheres of
 // 200 nodes; no global damping (it would damp the fluid-driven motion itself) and friction 0.5
 // (the tutorial's). The DEM's automatic step for these 3.7 mg spheres is ~4 µs against fluid
 // steps of 0.1–7 ms: up to ~1900 sub-steps per fluid step, which cost microseconds each against
@@ -133,9 +133,9 @@
 //   (0.53 at 8): the formation does not speed up with resolution. So the delay is how long the
 //   leader's wake takes to form (5–10 d of travel here); the steady wake itself is right (the lone sphere's eddy 0.90 d
 //   at Re 100 and 1.43 d at Re 200 behind the rear, against about 0.9 and 1.4 in the published
-//   steady solutions, Johnson & Patel 1999, not in ../shared/reference; its
+//   steady solutions, Johnson & Patel 1999, not in tests/data; its
 //   C_d +8 % and +9 % over Schiller–Naumann at 8 cells/d, +3 % at 16: coupling_wake.csv). What the
-//   wake's formation time should be needs a resolved transient reference (not in ../shared).
+//   wake's formation time should be needs a resolved transient reference (none in tests/data).
 //   The reference's single-sphere phase, against a bound: a sphere released from rest in an
 //   unbounded fluid with Schiller–Naumann drag, C_m = ½ and no history force (an upper bound on
 //   its speed, to Schiller–Naumann's ~5 %: the Basset force and the walls both slow it) has 4.43, 8.57, 10.96 cm/s at
@@ -144,7 +144,7 @@
 //   so it lacks the history and wall drag a real sphere has there (several %); this run's leader
 //   (9.96) is 9 % under the bound. Part of the 10–12 % deficit is therefore the reference's; how
 //   much needs a resolved transient reference (e.g. ten Cate et al. 2002, Phys. Fluids 14, 4012;
-//   not in ../shared/reference). The tolerances above are left as derived.
+//   not in tests/data). The tolerances above are left as derived.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -192,9 +192,8 @@ struct Curve {
 // A file of rows "t_follow val_follow t_lead val_lead" (the follower's column pair is padded
 // with "0 0" where the leader's is longer).
 std::pair<Curve, Curve> load_curves(const std::string& name) {
-  std::ifstream in(std::string(IDEM_SOURCE_DIR) + "/../shared/reference/" + name);
-  if (!in) in.open(std::string(IDEM_SOURCE_DIR) + "/tests/data/" + name);
-  if (!in) ADD_FAILURE() << "reference file " << name << " not found";
+  std::ifstream in(std::string(IDEM_SOURCE_DIR) + "/tests/data/" + name);
+  if (!in) ADD_FAILURE() << "reference file tests/data/" << name << " not found";
   std::vector<std::pair<double, double>> follow, lead;
   std::string line;
   while (std::getline(in, line)) {
