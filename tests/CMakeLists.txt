@@ -97,6 +97,7 @@ add_executable(h5values helpers/h5values.cpp)
 target_link_libraries(h5values PRIVATE idem::io)
 set_target_properties(h5values PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
 idem_cli_test(check_files)
+idem_unit_test(test_progress SOURCES unit/core/test_progress.cpp DEPENDS idem::core)
 # The wet scene runs for 0.15 s and then twice for 0.4 s (the checkpoint restart): about 5 min on
 # two busy cores, too close to the default 300 s.
 set_tests_properties(cli.simulate_wet PROPERTIES TIMEOUT 600)

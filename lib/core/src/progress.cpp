@@ -42,6 +42,11 @@ void Progress::set(std::int64_t done) {
   maybe_print(false);
 }
 
+std::string Progress::prefix() const {
+  // Every line goes out as "tool: …": a label that is the tool's own name is not said twice.
+  return label_.empty() || label_ == log::tool_name() ? std::string() : label_ + ": ";
+}
+
 std::string Progress::line() const {
   const double t = timer_.seconds();
   const auto done = done_.load();
@@ -50,12 +55,12 @@ std::string Progress::line() const {
   if (total_ > 0) {
     const double frac = static_cast<double>(done) / static_cast<double>(total_);
     const double eta = rate > 0 ? (total_ - done) / rate : -1.0;
-    std::snprintf(buf, sizeof buf, "%s: %5.1f%%  %s/%s  %s %s/s  ETA %s", label_.c_str(),
+    std::snprintf(buf, sizeof buf, "%s%.1f%%  %s/%s  %s %s/s  ETA %s", prefix().c_str(),
                   100.0 * frac, format_count(static_cast<double>(done)).c_str(),
                   format_count(static_cast<double>(total_)).c_str(), format_count(rate).c_str(),
                   unit_.c_str(), format_duration(eta).c_str());
   } else {
-    std::snprintf(buf, sizeof buf, "%s: %s  %s %s/s", label_.c_str(),
+    std::snprintf(buf, sizeof buf, "%s%s  %s %s/s", prefix().c_str(),
                   format_count(static_cast<double>(done)).c_str(), format_count(rate).c_str(),
                   unit_.c_str());
   }
@@ -88,7 +93,7 @@ void Progress::finish() {
   if (terminal_) log::clear_progress_line();
   const double t = timer_.seconds();
   const auto done = done_.load();
-  log::info(label_, ": done, ", format_count(static_cast<double>(done)), " ", unit_, " in ",
+  log::info(prefix(), "done, ", format_count(static_cast<double>(done)), " ", unit_, " in ",
             format_duration(t), t > 0 ? cat(" (", format_count(done / t), " ", unit_, "/s)") : "");
 }
 

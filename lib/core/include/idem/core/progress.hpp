@@ -2,6 +2,10 @@
 // is; this decides how to show it. On a terminal one line is redrawn (percent, rate, ETA); on a
 // pipe or file a plain line is printed every `interval` seconds; with -q nothing is printed.
 // Each update also checks for an interrupt (SIGINT), so a long loop stops cleanly.
+//
+// Lines read "tool: label: 61.7%  12.3k/20k  1.2k steps/s  ETA 6 s" and, at the end,
+// "tool: label: done, 20k steps in 16 s (1.2k steps/s)"; a label equal to the tool's name (or
+// empty) is left out, so that simulate's own loop reads "simulate: 61.7% …".
 #pragma once
 
 #include <atomic>
@@ -36,6 +40,7 @@ class Progress {
 
  private:
   void maybe_print(bool force);
+  std::string prefix() const;
   std::string line() const;
 
   std::string label_, unit_;
