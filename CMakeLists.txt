@@ -1,6 +1,6 @@
 # idem: image-based DEM and resolved CFD-iDEM for natural grains.
 # Layers (lower never includes higher): core -> io -> image -> levelset -> dem;
-# cfd stands on core and io; coupling joins dem and cfd.  See ../shared/STYLE.md.
+# cfd stands on core and io; coupling joins dem and cfd (README.md, Layout).
 cmake_minimum_required(VERSION 3.18)
 project(idem VERSION 0.1.0 LANGUAGES C CXX)
 

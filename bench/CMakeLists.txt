@@ -1,4 +1,4 @@
-# Benchmarks (../shared/DESIGN.md §5): programs that write CSV rows, driven by the scripts beside
+# Benchmarks (bench/README.md): programs that write CSV rows, driven by the scripts beside
 # them and by `make -C pipelines bench`. Not tests: nothing here is timed by CTest.
 add_executable(bench_cfd cfd_cavity_bench.cpp)
 target_link_libraries(bench_cfd PRIVATE idem::cfd)

@@ -1,5 +1,5 @@
 // bench_coupling: the resolved CFD-iDEM coupling's time against error and its stability stress
-// (../shared/DESIGN.md §5; issue 7, CFD-iDEM validation and benchmarks). Library only: every
+// (bench/README.md; issue 7, CFD-iDEM validation and benchmarks). Library only: every
 // grain is a level set from levelset::make_sphere, as scenes make their spheres, and every run
 // is a coupling::CoupledStep with its own self-checks. Not a test: bench/coupling_bench.sh
 // drives it. CSV on stdout, the header line with --header; progress on stderr.
@@ -44,7 +44,7 @@
 //       C_d = −F_z/(½ ρ U² π d²/4), against Schiller–Naumann's (drag_laws.hpp, ±5 % or so), and the
 //       standing eddy's length behind the rear, L/d (the first zero of w on the axis below the sphere,
 //       linear between cell centres), to compare with the published steady-wake lengths (about 0.9 d
-//       at Re 100 and 1.4 d at Re 200: Taneda 1956, Johnson & Patel 1999; not in ../shared/reference).
+//       at Re 100 and 1.4 d at Re 200: Taneda 1956, Johnson & Patel 1999).
 //       --spacings: 0 for the one sphere; s > 0 puts a second fixed sphere s diameters (centre to
 //       centre) downstream on the axis, the tandem pair whose trailing sphere sits in the leader's
 //       wake (the drafting of the DKT), and the row adds its C_d and its ratio to the leader's; the

@@ -1,5 +1,5 @@
 // bench_dem: throughput of the DEM on the 288-grain collapse column, and the input of the peers
-// that run the same work (../shared/DESIGN.md §5; issue 4, Benchmark). Not a test:
+// that run the same work (bench/README.md; issue 4, Benchmark). Not a test:
 // bench/dem_bench.sh drives it beside YADE (level-set DEM) and LIGGGHTS (spheres).
 //
 //   bench_dem info ASSEMBLY

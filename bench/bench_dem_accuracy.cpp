@@ -1,4 +1,4 @@
-// bench_dem_accuracy: the DEM's time against its error (../shared/DESIGN.md §5; issue 4,
+// bench_dem_accuracy: the DEM's time against its error (bench/README.md; issue 4,
 // Benchmark, "time against error"). Not a test: bench/dem_bench.sh drives it.
 //
 //   bench_dem_accuracy contact [--vpd "10 15 20 30 40"] [--spacing "5 7.5 10 15 20"]
@@ -16,7 +16,7 @@
 //         err_exact_shape   per-node law: the nodes moved radially onto the exact sphere, with
 //                           the exact φ (the error of the shape's surface as well);
 //                           traction law: the continuum answer, F = π R k h² on a plane
-//                           (VALIDATION.md) and, for two spheres, the same integral over both
+//                           and, for two spheres, the same integral over both
 //                           caps (∫ k (R − |x − c_b|) n_b dA over a's cap inside b, twice),
 //                           evaluated by Simpson's rule (the error of the node quadrature too).
 //       "inf" when the reference has no contact node at all while idem has some.

@@ -1,4 +1,4 @@
-// bench_dem_stress: the DEM pushed to and past its limits (../shared/DESIGN.md §5: time steps up
+// bench_dem_stress: the DEM pushed to and past its limits (bench/README.md: time steps up
 // to and past the stable limit, deep initial overlaps, fast impacts; issue 4, Benchmark,
 // "stability stress"). Every run goes through simulate's run loop (dem::Runner) with its
 // self-checks; a run they stop is recorded with the check that fired (the NumericalError's
@@ -8,7 +8,7 @@
 // velocities live at half steps; the mechanical energy at step n is
 //   E_n = ½(K_{n−½} + K_{n+½}) + U_n − W_gravity(x_n),
 // with U_n the contacts' elastic energy (½k d² + ½|F_s|²/k_s over the contact nodes) at x_n. The
-// global damping's dissipation is summed from the centred form of DESIGN §4: per step
+// global damping's dissipation is summed from its centred form (dem/engine.hpp): per step
 // γ Δt Σ (m |v̄|² + L̄·ω̄), v̄ = (v_{n−½} + v_{n+½})/2. Friction's dissipation is not counted, so
 // a balance E + D_damping − E_0 can only fall (friction) or stay; a rise is energy made by the
 // integrator.

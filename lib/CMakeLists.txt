@@ -1,4 +1,4 @@
-# One folder per layer; each depends only on those below it (../shared/STYLE.md).
+# One folder per layer; each depends only on those below it (README.md, Layout).
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(image)

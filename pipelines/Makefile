@@ -1,4 +1,4 @@
-# idem pipelines: the tools chained by make (../shared/DESIGN.md §1 and §3).
+# idem pipelines: the tools chained by make (README.md; the files in docs/file-formats.md).
 #
 #   make -C pipelines demo        the main job on data_samples/: segment, edt-build, the column in
 #                                 three morphologies (M01, M10, M20), short dry collapses, analyze

@@ -11,7 +11,7 @@ using namespace idem;
 using analysis::fit_exponential;
 
 namespace {
-// The paper's fits (VALIDATION.md): dry and wet.
+// The paper's fits (§3, fig. 11 c-d): dry and wet.
 constexpr double kDryAlpha = 7.0649, kDryBeta = 0.0117, kWetAlpha = 2.6209, kWetBeta = 0.5968;
 
 std::vector<double> sphericities(int n, double lo = 0.6, double hi = 1.0) {

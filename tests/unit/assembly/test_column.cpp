@@ -54,7 +54,7 @@ TEST(Series, EveryMemberKeepsEveryGrainsMassAndShapeMetricsRiseToTheSphere) {
   ASSERT_EQ(series.size(), 20u);
   ASSERT_EQ(summary.size(), 20u);
   for (const auto& s : summary) {
-    // DESIGN §4: every grain keeps its mass across M1-M20, relative error below 5e-5.
+    // Every grain keeps its mass across M1-M20, relative error below 5e-5.
     EXPECT_LT(s.max_mass_error, 5e-5) << "member " << s.member;
   }
   for (size_t k = 1; k < summary.size(); ++k) {

@@ -1,4 +1,4 @@
-// scene.fluid as DESIGN.md §3 writes it, and the inconsistent settings that must be refused
+// scene.fluid as docs/command-line.md and the README write it, and the inconsistent settings that must be refused
 // with a ConfigError that gives the reason (exit 1).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The run file of a fluid run (DESIGN.md §3): H5MD groups, the field snapshots with their
+// The run file of a fluid run (docs/file-formats.md): H5MD groups, the field snapshots with their
 // origin and spacing, frames only at output_interval, atomic creation, and the XDMF beside it.
 #include <gtest/gtest.h>
 

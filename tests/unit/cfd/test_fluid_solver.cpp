@@ -1,6 +1,6 @@
-// The fluid solver against closed-form answers (../shared/reference/VALIDATION.md, "Fluid
-// alone"): plane Poiseuille flow, the Taylor–Green vortex, hydrostatics, mass conservation to
-// round-off, and the failures that must stop a run (NumericalError) instead of writing garbage.
+// The fluid solver against closed-form answers: plane Poiseuille flow, the Taylor–Green vortex,
+// hydrostatics, mass conservation to round-off, and the failures that must stop a run
+// (NumericalError) instead of writing garbage.
 #include <gtest/gtest.h>
 
 #include <cmath>

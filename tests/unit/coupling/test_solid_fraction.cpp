@@ -1,7 +1,6 @@
 // The solid fraction of fluid cells from a grain's level set (paper §2.3, the sub-cube 8-corner
-// rule and the neighbour flood fill after eq. 33) against closed-form volumes
-// (../shared/reference/VALIDATION.md: sphere 4/3 π R³, ellipsoid 4/3 π abc) and against a
-// brute-force evaluation of every cell of the grid.
+// rule and the neighbour flood fill after eq. 33) against closed-form volumes (sphere
+// 4/3 π R³, ellipsoid 4/3 π abc) and against a brute-force evaluation of every cell of the grid.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>

@@ -98,7 +98,7 @@ TEST(Contact, WallContactIsTheSumOverNodesBelowThePlane) {
 }
 
 TEST(Contact, TractionLawGivesPiRkh2ForASphereOnAPlane) {
-  // VALIDATION.md: F = π R k h² for overlap h with stiffness per area k. Nodes carry equal
+  // The continuum answer: F = π R k h² for overlap h with stiffness per area k. Nodes carry equal
   // shares of the sphere's area (4πR²/N); with N = 20000 nodes the cap of depth h = 0.05R holds
   // about 500 of them, so the sampling error of the sum is about 1/sqrt(500) ≈ 4 % at worst and
   // far less for a Fibonacci lattice; 2 % is asserted.

@@ -1,5 +1,5 @@
 // grains.vdb and grains.h5: what is written comes back, and files of the wrong kind are refused
-// with an input/schema error (exit code 2, ../shared/DESIGN.md §2-3).
+// with an input/schema error (exit code 2, docs/command-line.md; formats in docs/file-formats.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

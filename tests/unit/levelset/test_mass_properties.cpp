@@ -1,6 +1,6 @@
-// Mass properties from the smoothed Heaviside against closed forms (../shared/reference/
-// VALIDATION.md, "Level sets and morphology"): a solid ellipsoid with semi-axes a, b, c has
-// V = 4/3 π abc and I_x = m (b² + c²)/5 (cyclic); a sphere of radius r, I = 2/5 m r².
+// Mass properties from the smoothed Heaviside against closed forms: a solid ellipsoid with
+// semi-axes a, b, c has V = 4/3 π abc and I_x = m (b² + c²)/5 (cyclic); a sphere of radius r,
+// I = 2/5 m r².
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>

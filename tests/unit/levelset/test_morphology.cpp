@@ -1,5 +1,5 @@
-// Shape metrics against closed forms (../shared/reference/VALIDATION.md): a sphere has Wadell
-// sphericity 1 and roundness 1; an ellipsoid a:b:c has Krumbein sphericity (bc/a²)^(1/3).
+// Shape metrics against closed forms: a sphere has Wadell sphericity 1 and roundness 1; an
+// ellipsoid a:b:c has Krumbein sphericity (bc/a²)^(1/3).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The analyze tool (../shared/DESIGN.md §3): runs/*.h5 → RESULTS/
+// The analyze tool (docs/file-formats.md): runs/*.h5 → RESULTS/
 //
 //   runout.csv    one row per run: run, morphology, condition, mean_sphericity, mean_roundness,
 //                 friction, x_disp, z_disp, runout (lengths in d; definitions in measures.hpp),

@@ -1,5 +1,5 @@
 // A collapse run as analyze sees it: what simulate wrote into an H5MD run file (schema
-// "idem/run", ../shared/DESIGN.md §3; layout in lib/dem/src/run.cpp, Runner::write):
+// "idem/run", docs/file-formats.md; layout in lib/dem/src/run.cpp, Runner::write):
 //
 //   /particles/grains/{position,velocity,angular_velocity}/{step,time,value}
 //                value [frame][n][3] (m, m/s, rad/s)

@@ -1,5 +1,5 @@
 // A dense 3D array stored [z][y][x] with x fastest, the layout of CT stacks and of the HDF5
-// datasets in ../shared/DESIGN.md §3.
+// datasets of docs/file-formats.md.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// Typed errors, one per kind, each carrying the process exit code of ../shared/DESIGN.md §2.
+// Typed errors, one per kind, each carrying the process exit code of docs/command-line.md.
 // They are thrown anywhere and caught once, in the tool runner (idem/io/tool.hpp), which prints
 // "tool: message" on stderr and exits with code().
 #pragma once

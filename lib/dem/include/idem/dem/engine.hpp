@@ -13,7 +13,7 @@
 //    the lists can have reached φ < 0.
 // Each step evaluates only the listed nodes; pairs with empty lists cost nothing.
 //
-// Integration: leapfrog with the centred global damping of DESIGN §4,
+// Integration: leapfrog with the global damping γ in its centred form,
 //   v ← [(1 − γΔt/2) v + Δt F/m] / (1 + γΔt/2),  x ← x + Δt v,
 // and the same for the angular momentum L (lab) with the torque; the rotation itself is the
 // exact free-rigid-body splitting of Dullweber, Leimkuhler & McLachlan (1997) in the principal

@@ -3,7 +3,7 @@
 // density. Many grains may share one shape.
 //
 // For contact culling the nodes are sorted into a coarse body-frame bin grid, so that only the
-// nodes near a partner are ever transformed and interpolated (../shared/DESIGN.md §5).
+// nodes near a partner are ever transformed and interpolated.
 #pragma once
 
 #include <Eigen/Core>

@@ -23,7 +23,7 @@ struct Material {
   double friction = 0.5;            // μ, Coulomb coefficient (eq. 12)
   double normal_stiffness = 2000;   // N/m, k_n per contact node (per-node law, eq. 6)
   double shear_stiffness = 800;     // N/m, k_s = k_n / (2(1+ν)), ν = 0.25 (eq. 11)
-  double global_damping = 20;       // 1/s, γ (centred form, DESIGN §4)
+  double global_damping = 20;       // 1/s, γ (centred form, engine.hpp)
   ContactLaw law = ContactLaw::kPerNode;
   double normal_stiffness_per_area = 0;  // N/m³, traction law
   double shear_stiffness_per_area = 0;   // N/m³, traction law

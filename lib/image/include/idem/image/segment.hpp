@@ -1,4 +1,4 @@
-// The segment stage (../shared/DESIGN.md §1): a CT scan of grains -> labels.h5 (idem/labels).
+// The segment stage: a CT scan of grains -> labels.h5 (idem/labels, docs/file-formats.md).
 //
 //   read (stack_io) -> denoise (optional; median or non-local means, slice-wise)
 //   -> threshold (Otsu by default, a value, or a target porosity) -> fill enclosed pores

@@ -1,4 +1,4 @@
-// assemblies/Mxx.h5 (schema idem/assembly, ../shared/DESIGN.md §3): one member of the M01–M20
+// assemblies/Mxx.h5 (schema idem/assembly, docs/file-formats.md): one member of the M01–M20
 // morphology series of the collapse column.
 //
 //   /shapes/…            the shapes, with the columns of grains.h5's /grains/… (volume, centroid,

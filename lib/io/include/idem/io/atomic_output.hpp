@@ -1,4 +1,4 @@
-// Atomic outputs (../shared/DESIGN.md §2): everything is written under a temporary name in the
+// Atomic outputs (docs/command-line.md): everything is written under a temporary name in the
 // destination folder (".NAME.part-PID-N") and renamed to its final name only when complete.
 // A run that fails, is interrupted or is killed never leaves a file under the final name that
 // looks finished. Unless commit() was called, the destructor removes the temporary.

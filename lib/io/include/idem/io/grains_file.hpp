@@ -1,4 +1,4 @@
-// grains.h5 (schema idem/grains, ../shared/DESIGN.md §3): one row per grain with its mass
+// grains.h5 (schema idem/grains, docs/file-formats.md): one row per grain with its mass
 // properties and shape metrics, and its surface nodes in the body frame. The level sets
 // themselves are in grains.vdb beside it (same stem; idem/io/vdb.hpp), one grid per grain named
 // grain_<id>.

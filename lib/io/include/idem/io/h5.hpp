@@ -1,4 +1,4 @@
-// A thin RAII layer over the HDF5 C API, with idem's file conventions (../shared/DESIGN.md §3):
+// A thin RAII layer over the HDF5 C API, with idem's file conventions (docs/file-formats.md):
 // root attributes (schema, schema_version, creator, config, inputs), a `unit` attribute on every
 // dataset with a unit, schema checks on read, chunked and compressed large datasets, and
 // atomic creation (a file is written under a temporary name and renamed by commit()).

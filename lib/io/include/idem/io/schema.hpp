@@ -1,4 +1,4 @@
-// Schema names and versions of idem's files (../shared/DESIGN.md §3). A reader accepts files
+// Schema names and versions of idem's files (docs/file-formats.md). A reader accepts files
 // whose major version matches; a minor version adds fields only.
 #pragma once
 

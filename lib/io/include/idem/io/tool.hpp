@@ -1,4 +1,4 @@
-// The common command-line contract of idem's tools (../shared/DESIGN.md §2), in one place.
+// The common command-line contract of idem's tools (docs/command-line.md), in one place.
 // A tool's main() declares a ToolSpec (name, usage, its own flags, examples), a function that
 // reads its options from the configuration, and a function that does the work; run_tool()
 // does the rest: --help and --version, -c/--set/--print-config, -o, -q/-v, --threads, the MPI
