@@ -1,6 +1,6 @@
 #!/bin/bash
 # mpi_wet_scaling.sh ASSEMBLY.h5 [OUT_DIR]: wet runs decomposed over MPI ranks (issue 8; the DEM in
-# blocks, the fluid in z-slabs: wet_run.hpp), timed on 1 and 2 ranks by the simulate tool itself,
+# blocks, the fluid in z-slabs: coupling/coupled_run.hpp), timed on 1 and 2 ranks by the simulate tool itself,
 # into OUT_DIR/mpi_wet_scaling.csv (default out/bench; part of mpi_scaling.sh / make bench-mpi):
 #
 #   strong  the wet collapse of ASSEMBLY (the paper's tank: 480 x 12 x 515 cells at 8 per diameter,

@@ -94,3 +94,16 @@ idem_unit_test(test_simulate SOURCES unit/simulate/test_simulate.cpp DEPENDS ide
 add_dependencies(test_simulate simulate)
 # The regression suite: three small runs against stored references (tests/regression/README.md).
 add_subdirectory(regression)
+# The file contracts (lib/io contracts.hpp) on files made by idem's writers in-process, and on
+# copies broken one way at a time; it links idem::dem to make a real run and checkpoint.
+idem_unit_test(test_contracts SOURCES unit/io/test_contracts.cpp DEPENDS idem::dem)
+# A test helper, not a tool: prints datasets and attributes for the CLI tests' assertions
+# (tests/cli/lib.sh: $H5VALUES), so that no test needs Python.
+add_executable(h5values helpers/h5values.cpp)
+target_link_libraries(h5values PRIVATE idem::io)
+set_target_properties(h5values PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
+idem_cli_test(check_files)
+idem_unit_test(test_progress SOURCES unit/core/test_progress.cpp DEPENDS idem::core)
+# The wet scene runs for 0.15 s and then twice for 0.4 s (the checkpoint restart): about 5 min on
+# two busy cores, too close to the default 300 s.
+set_tests_properties(cli.simulate_wet PROPERTIES TIMEOUT 600)

@@ -1,6 +1,6 @@
 # The fluid decomposed over MPI ranks (issue 8, cfd/solver.hpp: z-slabs with halo planes, the
 # distributed FFT Poisson solve, the Crank–Nicolson z lines pipelined across the ranks), alone and
-# coupled to a decomposed DEM (wet_run.hpp): `mpirun -n N simulate` gives the serial fields and
+# coupled to a decomposed DEM (coupling/coupled_run.hpp): `mpirun -n N simulate` gives the serial fields and
 # trajectories bit for bit, since every operation is the serial one on the same operands (the
 # observables, sums over grains per rank and then over ranks, agree to 1e-12 relative, as in
 # cli.simulate_mpi); a wet run interrupted after a checkpoint restarts on 2 ranks or on 1 to the
@@ -48,6 +48,7 @@ for n in 2; do  # (3 ranks, checked by hand, also bit for bit; on 2 cores they t
     && pass "wet on $n ranks: /observables within 1e-12 relative" || fail "wet on $n ranks: /observables differ"
 done
 ls -a | grep -q '\.part-' && fail "a temporary was left" || pass "no temporary left"
+check_contract "the decomposed wet run and its .xdmf" wet2.h5
 
 # Checkpoints of a decomposed wet run: rank 0 writes the serial checkpoint (the fluid gathered);
 # a restart on 2 ranks or on 1 ends where the uninterrupted run does.

@@ -337,7 +337,7 @@ std::string fluid_xdmf(const std::string& h5_name, const Grid& grid, const std::
   std::ostringstream x;
   x.precision(17);
   x << "<?xml version=\"1.0\" ?>\n"
-    << "<!-- idem fluid run: " << h5_name << ". Points are cell centres; fields per DESIGN.md section 3. -->\n"
+    << "<!-- idem fluid run: " << h5_name << ". Points are cell centres; fields per docs/file-formats.md. -->\n"
     << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
     << "  <Domain>\n"
     << "    <Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";

@@ -19,7 +19,7 @@
 
 namespace idem::cfd {
 
-// How one face of the box behaves (DESIGN.md §3, scene.fluid.boundaries).
+// How one face of the box behaves (scene.fluid.boundaries; docs/file-formats.md).
 enum class BoundaryType {
   kWall,      // no slip: u = velocity (a moving lid, or an inflow through its normal part)
   kSlip,      // free slip: zero normal velocity, zero tangential stress

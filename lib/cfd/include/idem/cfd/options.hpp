@@ -1,4 +1,4 @@
-// Settings of the fluid: the scene's `fluid` section (DESIGN.md §3), read and checked through config::Section so that a misspelt key,
+// Settings of the fluid: the scene's `fluid` section (docs/file-formats.md, "YAML scenes"), read and checked through config::Section so that a misspelt key,
 // a wrong type or an out-of-range value is a ConfigError naming the key, file and line.
 #pragma once
 
@@ -12,7 +12,7 @@
 namespace idem::cfd {
 
 // The fluid (scene.fluid). Required keys when the section is present: box and cells. The
-// physical keys are those of DESIGN.md §3; the rest are documented extras with defaults.
+// physical keys are those of docs/file-formats.md, "YAML scenes"; the rest are documented extras with defaults.
 struct FluidOptions {
   double density = 1000.0;               // kg/m³, ρ_f
   double kinematic_viscosity = 1.0e-6;   // m²/s, ν_f (μ = ρ ν)

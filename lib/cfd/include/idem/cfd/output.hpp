@@ -1,4 +1,4 @@
-// The run file of a fluid run (DESIGN.md §3): an H5MD 1.1 file whose /fields/fluid holds
+// The run file of a fluid run (docs/file-formats.md): an H5MD 1.1 file whose /fields/fluid holds
 // snapshots of the fluid, and an XDMF 3 file beside it so that ParaView opens the snapshots.
 //
 //   /h5md                       version [1, 1], author, creator

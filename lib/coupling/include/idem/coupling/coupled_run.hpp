@@ -99,7 +99,8 @@ struct WetCheckpoints {
 // state when it falls off it.
 double output_frames(double end_time, double interval);
 
-// The size of a wet run's file (bytes, before HDF5's own overhead): the grain frames every
+// The size of a wet run's file (bytes, uncompressed and before HDF5's own overhead: an upper
+// bound on the data, since the fields are stored compressed): the grain frames every
 // output_interval (position, orientation, velocity, angular velocity in double precision) and
 // the fluid frames every fluid_interval (velocity, pressure, void fraction per cell), each
 // series counted by output_frames.

@@ -115,7 +115,7 @@
 namespace idem::coupling {
 
 // The `coupling` section of a wet run. The fluid's own settings (density, viscosity, box, cells,
-// boundaries) stay in scene.fluid (cfd::FluidOptions, DESIGN.md §3).
+// boundaries) stay in scene.fluid (cfd::FluidOptions).
 struct CouplingOptions {
   // Fluid cells per grain diameter (the mean equivalent diameter of the grains' shapes); when
   // set it replaces scene.fluid.cells: n_a = max(2, round(L_a · cells_per_diameter / d)).

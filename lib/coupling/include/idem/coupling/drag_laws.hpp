@@ -1,5 +1,5 @@
 // Closed forms for one sphere settling in a viscous fluid, the references the coupling's
-// validations and benchmarks compare against (../shared/reference/VALIDATION.md).
+// validations and benchmarks compare against.
 #pragma once
 
 #include <cmath>

@@ -1,7 +1,7 @@
 // Running the DEM over time: the time step (automatic or checked), frames and observables,
 // self-checks, checkpoints and restarts.
 //
-// Self-checks (DESIGN §5) stop the run with a NumericalError (exit 3) naming the grain, the step
+// Self-checks stop the run with a NumericalError (exit 3) naming the grain, the step
 // and the likely cause, instead of writing garbage:
 //  - a position or velocity that is NaN or infinite;
 //  - an overlap deeper than the partner's level-set band (beyond it φ is clamped and the

@@ -1,4 +1,4 @@
-// The DEM part of a YAML scene (../shared/DESIGN.md §3): gravity, material, shapes, grains and
+// The DEM part of a YAML scene (docs/file-formats.md, "YAML scenes"): gravity, material, shapes, grains and
 // walls. (The `fluid` section belongs to lib/cfd.) Shapes become level sets with surface nodes
 // through the same pipeline as CT grains (levelset::make_sphere/…/build_shape), or are read
 // from grains.h5 + grains.vdb.

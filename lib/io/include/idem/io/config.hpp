@@ -1,7 +1,7 @@
-// The YAML configuration layer (../shared/DESIGN.md §2).
+// The YAML configuration layer (docs/command-line.md, "Settings").
 //
 // A Document holds what the user gave (defaults are not in it: they live in each options
-// struct, in-class, as STYLE.md asks) merged from `-c FILE` files and `--set a.b=value`
+// struct, in-class) merged from `-c FILE` files and `--set a.b=value`
 // assignments, and remembers where every key came from (file, line, column, or the --set that
 // made it). Options structs read themselves through a Section: every read declares the key as
 // valid, type-checks and range-checks the user's value, and records the resolved value (the
