@@ -378,83 +378,96 @@ void Document::check_unused() const {
 }
 
 namespace {
-void emit(YAML::Emitter& out, const ResolvedNode& n);
 
-void emit_value(YAML::Emitter& out, const ResolvedNode& n) {
+// The resolved tree is written line by line: YAML::Emitter attaches a comment to the end of the
+// line before it, so a section's comment would follow the previous key's value. Here a section's
+// comment is a line of its own above the section, at its indentation, and a value's comment
+// follows the value. Scalars and flow lists still go through the emitter, which quotes what YAML
+// needs.
+std::string inline_yaml(const YAML::Node& value) {
+  YAML::Node v = YAML::Clone(value);
+  if (v.IsSequence()) v.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Emitter e;
+  e << v;
+  std::string text = e.c_str();
+  if (text.find('\n') != std::string::npos && v.IsScalar()) {
+    YAML::Emitter q;
+    q << YAML::DoubleQuoted << v.Scalar();
+    text = q.c_str();
+  }
+  return text;
+}
+
+std::string key_yaml(const std::string& key) {
+  YAML::Emitter e;
+  e << key;
+  return e.c_str();
+}
+
+void write_map(std::vector<std::string>& lines, const ResolvedNode& n, int indent, bool comments);
+
+// `n` as the value after "KEY:" (or after "- "): the rest of the line and any lines below.
+void write_value(std::vector<std::string>& lines, std::string head, const ResolvedNode& n, int indent,
+                 bool comments) {
   switch (n.kind) {
-    case ResolvedNode::Kind::kValue: {
-      YAML::Node v = YAML::Clone(n.value);
-      if (v.IsSequence()) v.SetStyle(YAML::EmitterStyle::Flow);
-      out << v;
-      break;
-    }
-    case ResolvedNode::Kind::kMap:
-    case ResolvedNode::Kind::kList:
-      emit(out, n);
-      break;
+    case ResolvedNode::Kind::kValue:
+      lines.push_back(cat(head, " ", inline_yaml(n.value),
+                          comments && !n.comment.empty() ? "  # " + n.comment : std::string()));
+      return;
     case ResolvedNode::Kind::kEmpty:
-      out << YAML::Null;
-      break;
+      lines.push_back(head + " ~");
+      return;
+    case ResolvedNode::Kind::kMap:
+      if (n.children.empty()) {
+        lines.push_back(head + " {}");
+        return;
+      }
+      lines.push_back(head);
+      write_map(lines, n, indent + 2, comments);
+      return;
+    case ResolvedNode::Kind::kList:
+      if (n.items.empty()) {
+        lines.push_back(head + " []");
+        return;
+      }
+      lines.push_back(head);
+      for (const auto& item : n.items) {
+        const std::string dash = std::string(indent + 2, ' ') + "-";
+        if (item->kind != ResolvedNode::Kind::kMap || item->children.empty()) {
+          write_value(lines, dash, *item, indent + 2, comments);
+          continue;
+        }
+        // A map item: its first key on the dash's line ("- shape: ball"), the rest below it;
+        // comment lines that would come first go above the dash.
+        std::vector<std::string> body;
+        write_map(body, *item, indent + 4, comments);
+        size_t first = 0;
+        while (first < body.size() && body[first].find_first_not_of(' ') != std::string::npos &&
+               body[first][body[first].find_first_not_of(' ')] == '#')
+          ++first;
+        for (size_t i = 0; i < body.size(); ++i)
+          lines.push_back(i == first ? dash + " " + body[i].substr(indent + 4) : body[i]);
+      }
+      return;
   }
 }
 
-void emit(YAML::Emitter& out, const ResolvedNode& n) {
-  if (n.kind == ResolvedNode::Kind::kMap) {
-    if (n.children.empty()) {
-      out << YAML::Flow << YAML::BeginMap << YAML::EndMap;
-      return;
-    }
-    out << YAML::BeginMap;
-    for (const auto& [key, child] : n.children) {
-      const bool nested = child->kind == ResolvedNode::Kind::kMap || child->kind == ResolvedNode::Kind::kList;
-      if (nested && !child->comment.empty()) out << YAML::Comment(child->comment);
-      out << YAML::Key << key << YAML::Value;
-      emit_value(out, *child);
-      if (!nested && !child->comment.empty()) out << YAML::Comment(child->comment);
-    }
-    out << YAML::EndMap;
-  } else if (n.kind == ResolvedNode::Kind::kList) {
-    if (n.items.empty()) {
-      out << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
-      return;
-    }
-    out << YAML::BeginSeq;
-    for (const auto& item : n.items) emit_value(out, *item);
-    out << YAML::EndSeq;
-  } else {
-    emit_value(out, n);
+void write_map(std::vector<std::string>& lines, const ResolvedNode& n, int indent, bool comments) {
+  const std::string pad(indent, ' ');
+  for (const auto& [key, child] : n.children) {
+    const bool section = child->kind == ResolvedNode::Kind::kMap || child->kind == ResolvedNode::Kind::kList;
+    if (comments && section && !child->comment.empty()) lines.push_back(pad + "# " + child->comment);
+    write_value(lines, pad + key_yaml(key) + ":", *child, indent, comments);
   }
 }
 
-void strip_comments(ResolvedNode& n) {
-  n.comment.clear();
-  for (auto& c : n.children) strip_comments(*c.second);
-  for (auto& i : n.items) strip_comments(*i);
-}
 }  // namespace
 
 std::string Document::resolved_yaml(bool with_comments) const {
-  YAML::Emitter out;
-  out.SetIndent(2);
-  out.SetDoublePrecision(17);
-  if (!with_comments) {
-    // Emit from a comment-free copy of the tree.
-    std::function<std::unique_ptr<ResolvedNode>(const ResolvedNode&)> copy =
-        [&](const ResolvedNode& n) {
-          auto c = std::make_unique<ResolvedNode>();
-          c->kind = n.kind;
-          c->value = n.value;
-          for (auto& ch : n.children) c->children.emplace_back(ch.first, copy(*ch.second));
-          for (auto& it : n.items) c->items.push_back(copy(*it));
-          return c;
-        };
-    auto plain = copy(*resolved_);
-    strip_comments(*plain);
-    emit(out, *plain);
-  } else {
-    emit(out, *resolved_);
-  }
-  return std::string(out.c_str()) + "\n";
+  if (resolved_->children.empty()) return "{}\n";
+  std::vector<std::string> lines;
+  write_map(lines, *resolved_, 0, with_comments);
+  return join(lines, "\n") + "\n";
 }
 
 // ---------------------------------------------------------------------------------- Section

@@ -222,3 +222,54 @@ TEST(Config, RangeDescriptions) {
   EXPECT_EQ(config::format_number(2000), "2000");
   EXPECT_EQ(config::format_number(1e-6), "1e-06");
 }
+
+// --print-config: a section's comment is a line of its own above the section, at its
+// indentation, never the end of the previous key's line; values keep theirs.
+TEST(Config, PrintedSectionCommentsStandOnTheirOwnLines) {
+  config::Document doc;
+  doc.merge_text("simulate:\n  axes: x\nscene:\n  grains:\n    - {shape: a}\n    - {shape: b, contact: {fixed: true}}\n",
+                 "run.yaml");
+  auto root = doc.root();
+  auto simulate = root.section("simulate", "time integration");
+  std::string axes = "xyz";
+  simulate.read("axes", axes, {"", {}, "cut axes"});
+  auto scene = root.section("scene", "what is simulated");
+  double g = -9.81;
+  scene.read("gravity", g, {"m/s^2"});
+  auto material = scene.section("material", "grain material");
+  double density = 2500;
+  material.read("density", density, {"kg/m^3", Range::positive()});
+  ASSERT_EQ(scene.list_size("grains"), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    // The first item's section comes after a value, the second's first of all.
+    auto item = scene.list_item("grains", i);
+    std::string shape;
+    if (i == 0) item.read("shape", shape);
+    auto nested = item.section("contact", "per-grain contact");
+    bool fixed = false;
+    nested.read("fixed", fixed);
+    if (i == 1) item.read("shape", shape);
+  }
+  const std::string text = doc.resolved_yaml();
+  EXPECT_EQ(text,
+            "# time integration\n"
+            "simulate:\n"
+            "  axes: x  # cut axes\n"
+            "# what is simulated\n"
+            "scene:\n"
+            "  gravity: -9.81  # m/s^2\n"
+            "  # grain material\n"
+            "  material:\n"
+            "    density: 2500  # kg/m^3; > 0\n"
+            "  grains:\n"
+            "    - shape: a\n"
+            "      # per-grain contact\n"
+            "      contact:\n"
+            "        fixed: false\n"
+            "      # per-grain contact\n"
+            "    - contact:\n"
+            "        fixed: true\n"
+            "      shape: b\n");
+  EXPECT_EQ(YAML::Dump(YAML::Load(text)), YAML::Dump(YAML::Load(doc.resolved_yaml(false))));
+  EXPECT_EQ(YAML::Load(text)["scene"]["grains"][1]["contact"]["fixed"].as<bool>(), true);
+}
