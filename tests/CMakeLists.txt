@@ -33,7 +33,7 @@ endfunction()
 
 idem_unit_test(test_core SOURCES unit/core/test_strings.cpp unit/core/test_cli.cpp unit/core/test_random.cpp
                DEPENDS idem::core)
-idem_unit_test(test_io SOURCES unit/io/test_config.cpp unit/io/test_h5.cpp unit/io/test_atomic.cpp
+idem_unit_test(test_io SOURCES unit/io/test_config.cpp unit/io/test_options.cpp unit/io/test_h5.cpp unit/io/test_atomic.cpp
                DEPENDS idem::io)
 idem_unit_test(test_image SOURCES unit/image/test_synthetic_ct.cpp unit/image/test_edt.cpp DEPENDS idem::image)
 

@@ -148,20 +148,44 @@ Range Range::open_closed(double lo, double hi) {
   return r;
 }
 
+Range Range::values(std::vector<double> allowed) {
+  Range r;
+  r.interval_ = false;
+  r.values_ = std::move(allowed);
+  return r;
+}
+Range Range::or_value(double v) const {
+  Range r = *this;
+  r.values_.push_back(v);
+  return r;
+}
+
 bool Range::contains(double v) const {
   if (std::isnan(v)) return false;
+  if (std::find(values_.begin(), values_.end(), v) != values_.end()) return true;
+  if (!interval_) return false;
   if (has_lo_ && (lo_open_ ? !(v > lo_) : !(v >= lo_))) return false;
   if (has_hi_ && (hi_open_ ? !(v < hi_) : !(v <= hi_))) return false;
   return true;
 }
 
 std::string Range::describe() const {
+  if (unbounded()) return "any";
+  std::vector<std::string> parts;
+  for (double v : values_) parts.push_back(format_number(v));
   if (has_lo_ && has_hi_)
-    return cat("in ", lo_open_ ? "(" : "[", format_number(lo_), ", ", format_number(hi_),
-               hi_open_ ? ")" : "]");
-  if (has_lo_) return cat(lo_open_ ? "> " : ">= ", format_number(lo_));
-  if (has_hi_) return cat(hi_open_ ? "< " : "<= ", format_number(hi_));
-  return "any";
+    parts.push_back(cat("in ", lo_open_ ? "(" : "[", format_number(lo_), ", ", format_number(hi_),
+                        hi_open_ ? ")" : "]"));
+  else if (has_lo_)
+    parts.push_back(cat(lo_open_ ? "> " : ">= ", format_number(lo_)));
+  else if (has_hi_)
+    parts.push_back(cat(hi_open_ ? "< " : "<= ", format_number(hi_)));
+  return join(parts, " or ");
+}
+
+std::string out_of_range(double value, const Spec& spec) {
+  return cat("value ", format_number(value), " is out of range; allowed: ", spec.range.describe(),
+             spec.unit.empty() ? "" : " " + spec.unit);
 }
 
 // --------------------------------------------------------------------------------- Document
@@ -549,10 +573,7 @@ void Section::require(const std::string& key) const {
 }
 
 void Section::check_range(const std::string& key, double v, const Spec& spec) const {
-  if (!spec.range.contains(v)) {
-    fail(key, cat("value ", format_number(v), " is out of range; allowed: ", spec.range.describe(),
-                  spec.unit.empty() ? "" : " " + spec.unit));
-  }
+  if (!spec.range.contains(v)) fail(key, out_of_range(v, spec));
 }
 
 double Section::parse_number(const std::string& key, const YAML::Node& node, const Spec& spec,
@@ -715,14 +736,27 @@ void Section::read_auto(const std::string& key, std::optional<double>& value, co
   resolved_->child(key)->comment = spec_comment(spec, "or auto");
 }
 
+void Section::read_auto(const std::string& key, std::optional<int>& value, const Spec& spec) {
+  std::optional<double> v;
+  if (value) v = *value;
+  read_auto(key, v, spec);
+  if (!v) {
+    value.reset();
+    return;
+  }
+  if (std::floor(*v) != *v || std::fabs(*v) > std::numeric_limits<int>::max())
+    fail(key, cat("expected 'auto' or a whole number, got ", format_number(*v)));
+  value = static_cast<int>(*v);
+}
+
 void Section::read_path(const std::string& key, std::string& value, const Spec& spec) {
   declare(key);
   YAML::Node n;
   if (lookup(key, n)) {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(key, cat("expected a file path, got ", node_kind(n)));
-    fs::path p = n.Scalar();
+    if (!n.IsScalar()) fail(key, cat("expected a file path, got ", node_kind(n)));
+    fs::path p = n.Scalar();  // "" (as --print-config writes an unset path): none
     const Origin o = origin(key);
-    if (p.is_relative() && o.from_file) p = fs::path(o.source).parent_path() / p;
+    if (!p.empty() && p.is_relative() && o.from_file) p = fs::path(o.source).parent_path() / p;
     value = p.lexically_normal().string();
   }
   record(key, YAML::Node(value), spec);

@@ -35,7 +35,8 @@ struct Origin {
   std::string describe() const;
 };
 
-// An allowed interval for a number; open or closed at each end, possibly unbounded.
+// The allowed values of a number: an interval, open or closed at each end, possibly unbounded,
+// and any single values allowed besides it (0 for "off", or a short list like 3 or 5).
 class Range {
  public:
   static Range any() { return {}; }
@@ -47,14 +48,20 @@ class Range {
   static Range less_than(double hi);
   static Range closed(double lo, double hi);   // [lo, hi]
   static Range open_closed(double lo, double hi);  // (lo, hi]
+  // Only these values: Range::values({6, 26}).
+  static Range values(std::vector<double> allowed);
+  // This range and `v` besides: Range::closed(8, 1000).or_value(0).
+  Range or_value(double v) const;
   bool contains(double v) const;
-  bool unbounded() const { return !has_lo_ && !has_hi_; }
-  // "> 0", ">= 1", "in [0, 1]", "in (0, 1]", "any"
+  bool unbounded() const { return interval_ && !has_lo_ && !has_hi_; }
+  // "> 0", ">= 1", "in [0, 1]", "in (0, 1]", "6 or 26", "0 or in [8, 1000]", "any"
   std::string describe() const;
 
  private:
   bool has_lo_ = false, has_hi_ = false, lo_open_ = false, hi_open_ = false;
   double lo_ = 0, hi_ = 0;
+  bool interval_ = true;        // false: only the values below
+  std::vector<double> values_;  // allowed besides the interval
 };
 
 // What a key means: unit (SI), allowed range, one-line description.
@@ -62,7 +69,17 @@ struct Spec {
   std::string unit;
   Range range = Range::any();
   std::string doc;
+  // The same quantity described for another key.
+  Spec with_doc(std::string other) const {
+    Spec s = *this;
+    s.doc = std::move(other);
+    return s;
+  }
 };
+
+// The words for a value outside its spec's range, as a bad YAML value and a bad value set in code
+// (options.hpp) both report it: "value 9 is out of range; allowed: in [0, 5] voxels".
+std::string out_of_range(double value, const Spec& spec);
 
 class Section;
 struct ResolvedNode;
@@ -161,7 +178,9 @@ class Section {
                    const std::vector<std::string>& choices, const Spec& spec = {});
   // A number or the word "auto" (nullopt).
   void read_auto(const std::string& key, std::optional<double>& value, const Spec& spec = {});
-  // A file path; a relative path given in a config file is taken relative to that file's folder.
+  void read_auto(const std::string& key, std::optional<int>& value, const Spec& spec = {});
+  // A file path; a relative path given in a config file is taken relative to that file's folder;
+  // "" is no path.
   void read_path(const std::string& key, std::string& value, const Spec& spec = {});
   // Declares `key` valid without checking what is inside (a section read by another stage).
   void skip(const std::string& key);
