@@ -20,22 +20,32 @@ namespace idem::analysis {
 namespace fs = std::filesystem;
 using config::Range;
 
+const config::OptionTable<AnalyzeOptions>& AnalyzeOptions::options() {
+  using O = AnalyzeOptions;
+  static const config::OptionTable<O> table{{
+      {"deposit_gap", &O::deposit_gap,
+       {"d", Range::positive(), "largest free gap along x between a grain and the deposit behind it (runout)"}},
+      {"rest_speed", &O::rest_speed,
+       {"m/s", Range::positive(), "deposit grains faster than this at the last frame are reported as still moving"}},
+      {"energy_rows", &O::energy_rows, {"", Range::at_least(2), "rows per run in energy.csv at most (every k-th sample)"}},
+      {"trajectory_morphologies", &O::trajectory_morphologies,
+       {"", Range::at_least(0), "runs drawn in trajectories and snapshots (none found: least and most spherical)"}},
+      {"snapshot_times", &O::snapshot_times,
+       {"s", Range::non_negative(), "snapshot times; empty: the paper's (dry 0, 0.075, 0.175; wet 0.0125, 0.15, 0.3)"}},
+      {"energy_morphologies", &O::energy_morphologies,
+       {"", Range::at_least(0), "energy curves drawn when a condition has more than 10 runs"}},
+      {"plots", &O::plots, {"", {}, "write the PNG figures"}},
+      {"paraview", &O::paraview, {"", {}, "write RUN.xdmf and RUN.paraview.h5 for ParaView"}},
+  }};
+  return table;
+}
+
 void AnalyzeOptions::read(config::Section& root) {
   config::Section s = root.section("analyze", "runout, displacement fits, energies and plots");
-  s.read("deposit_gap", deposit_gap,
-         {"d", Range::positive(), "largest free gap along x between a grain and the deposit behind it (runout)"});
-  s.read("rest_speed", rest_speed,
-         {"m/s", Range::positive(), "deposit grains faster than this at the last frame are reported as still moving"});
-  s.read("energy_rows", energy_rows, {"", Range::at_least(2), "rows per run in energy.csv at most (every k-th sample)"});
-  s.read("trajectory_morphologies", trajectory_morphologies,
-         {"", Range::at_least(0), "runs drawn in trajectories and snapshots (none found: least and most spherical)"});
-  s.read("snapshot_times", snapshot_times,
-         {"s", Range::non_negative(), "snapshot times; empty: the paper's (dry 0, 0.075, 0.175; wet 0.0125, 0.15, 0.3)"});
-  s.read("energy_morphologies", energy_morphologies,
-         {"", Range::at_least(0), "energy curves drawn when a condition has more than 10 runs"});
-  s.read("plots", plots, {"", {}, "write the PNG figures"});
-  s.read("paraview", paraview, {"", {}, "write RUN.xdmf and RUN.paraview.h5 for ParaView"});
+  options().read(s, *this);
 }
+
+void AnalyzeOptions::check() const { options().check(*this, "analyze"); }
 
 namespace {
 
@@ -132,6 +142,7 @@ std::string morph_label(const RunSummary& s) {
 
 AnalysisResult analyze(const std::vector<std::string>& paths, const fs::path& results, const AnalyzeOptions& o,
                        const h5::FileInfo& info) {
+  o.check();
   if (paths.empty()) throw UsageError("no runs given");
   // Check every input before any work: a wrong file fails fast and nothing is written.
   const std::vector<std::string> names = run_names(paths);

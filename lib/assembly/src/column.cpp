@@ -24,43 +24,63 @@
 #include "idem/io/tool.hpp"
 #include "idem/io/vdb.hpp"
 #include "idem/levelset/grain_io.hpp"
+#include "idem/levelset/grain_shape.hpp"
 
 namespace idem::assembly {
 
 namespace fs = std::filesystem;
 using config::Range;
 
+const config::OptionTable<AssembleOptions>& AssembleOptions::options() {
+  using O = AssembleOptions;
+  const config::OptionTable<levelset::ShapeOptions>& shape = levelset::ShapeOptions::options();
+  static const config::OptionTable<O> table{
+      {
+          {"seed", &O::seed, {"", Range::at_least(0), "grain selection and orientation seed"}},
+          {"columns", &O::columns, {"", Range::closed(1, 1000), "grains along x"}},
+          {"layers", &O::layers, {"", Range::closed(1, 10000), "grains along z"}},
+          {"mean_diameter", &O::mean_diameter, {"m", Range::positive(), "mean equivalent diameter after scaling"}},
+          {"clearance", &O::clearance, {"", Range::closed(0, 2), "cell = (1 + clearance) x the largest bounding diameter"}},
+          {"members", &O::members, {"", Range::closed(2, 100), "length of the morphology series"}},
+          {"morphologies", &O::morphologies, {"", Range::at_least(1), "members to write; empty: all"}},
+          {"blend_exponent", &O::blend_exponent, {"", Range::positive(), "t_k = ((k-1)/(members-1))^p"}},
+          {"complete_grains_only", &O::complete_grains_only, {"", {}, "skip grains cut by the scan's edge"}},
+          {"min_voxels", &O::min_voxels,
+           {"voxels", Range::at_least(0), "smaller grains (dust) are never picked and do not set the reference diameter"}},
+          {"band_min", &O::band_min,
+           {"d_ref", Range::closed(0, 1),
+            "smallest equivalent diameter picked, x the median of the complete grains above min_voxels"}},
+          {"band_max", &O::band_max,
+           {"d_ref", Range::at_least(1),
+            "largest equivalent diameter picked, x the median of the complete grains above min_voxels"}},
+          {"min_distinct", &O::min_distinct,
+           {"", Range::at_least(1), "fewer eligible grains than this: drop the band, then the floor, then the edge rule"}},
+          {"strict", &O::strict, {"", {}, "a grain whose morph fails is an error (exit 3) instead of being dropped"}},
+          {"friction_irregular", &O::friction_irregular, {"", Range::non_negative(), "friction of M01"}},
+          {"friction_spheres", &O::friction_spheres, {"", Range::non_negative(), "friction of the last member"}},
+          {"density", &O::density, {"kg/m^3", Range::positive(), "grain density"}},
+          {"normal_stiffness", &O::normal_stiffness, {"N/m", Range::positive(), "k_n per contact node"}},
+          {"poisson_ratio", &O::poisson_ratio, {"", Range::closed(0, 0.5), "k_s = k_n / (2(1+nu))"}},
+          {"global_damping", &O::global_damping, {"1/s", Range::non_negative(), "global damping of the collapses"}},
+          {"smoothing", &O::smoothing, shape.spec("smoothing").with_doc("Gaussian sigma for the morphed members")},
+          {"node_spacing", &O::node_spacing, shape.spec("node_spacing").with_doc("surface node spacing")},
+      },
+      {
+          {"morphologies", [](const O& o) -> std::string {
+             for (int m : o.morphologies)
+               if (m > o.members) return cat("member ", m, " is beyond the series length ", o.members);
+             return "";
+           }},
+      }};
+  return table;
+}
+
 void AssembleOptions::read(config::Section& root) {
   config::Section s = root.section("assemble", "the collapse column and its M01-M20 morphology series");
-  s.read("seed", seed, {"", Range::at_least(0), "grain selection and orientation seed"});
-  s.read("columns", columns, {"", Range::closed(1, 1000), "grains along x"});
-  s.read("layers", layers, {"", Range::closed(1, 10000), "grains along z"});
-  s.read("mean_diameter", mean_diameter, {"m", Range::positive(), "mean equivalent diameter after scaling"});
-  s.read("clearance", clearance, {"", Range::closed(0, 2), "cell = (1 + clearance) x the largest bounding diameter"});
-  s.read("members", members, {"", Range::closed(2, 100), "length of the morphology series"});
-  s.read("morphologies", morphologies, {"", Range::at_least(1), "members to write; empty: all"});
-  for (int m : morphologies)
-    if (m > members) s.fail("morphologies", cat("member ", m, " is beyond the series length ", members));
-  s.read("blend_exponent", blend_exponent, {"", Range::positive(), "t_k = ((k-1)/(members-1))^p"});
-  s.read("complete_grains_only", complete_grains_only, {"", {}, "skip grains cut by the scan's edge"});
-  s.read("min_voxels", min_voxels,
-         {"voxels", Range::at_least(0), "smaller grains (dust) are never picked and do not set the reference diameter"});
-  s.read("band_min", band_min,
-         {"d_ref", Range::closed(0, 1), "smallest equivalent diameter picked, x the median of the complete grains above min_voxels"});
-  s.read("band_max", band_max,
-         {"d_ref", Range::at_least(1), "largest equivalent diameter picked, x the median of the complete grains above min_voxels"});
-  s.read("min_distinct", min_distinct,
-         {"", Range::at_least(1), "fewer eligible grains than this: drop the band, then the floor, then the edge rule"});
-  s.read("strict", strict, {"", {}, "a grain whose morph fails is an error (exit 3) instead of being dropped"});
-  s.read("friction_irregular", friction_irregular, {"", Range::non_negative(), "friction of M01"});
-  s.read("friction_spheres", friction_spheres, {"", Range::non_negative(), "friction of the last member"});
-  s.read("density", density, {"kg/m^3", Range::positive(), "grain density"});
-  s.read("normal_stiffness", normal_stiffness, {"N/m", Range::positive(), "k_n per contact node"});
-  s.read("poisson_ratio", poisson_ratio, {"", Range::closed(0, 0.5), "k_s = k_n / (2(1+nu))"});
-  s.read("global_damping", global_damping, {"1/s", Range::non_negative(), "global damping of the collapses"});
-  s.read("smoothing", smoothing, {"voxels", Range::non_negative(), "Gaussian sigma for the morphed members"});
-  s.read("node_spacing", node_spacing, {"d", Range::open_closed(0, 1), "surface node spacing"});
+  options().read(s, *this);
 }
+
+void AssembleOptions::check() const { options().check(*this, "assemble"); }
 
 namespace {
 
@@ -146,6 +166,7 @@ std::vector<size_t> column_rows(const std::vector<size_t>& order, size_t count) 
 
 std::vector<io::Assembly> build_series(const std::string& grains_h5, const AssembleOptions& o,
                                        std::vector<SeriesSummary>* summary, ColumnReport* report) {
+  o.check();
   const io::GrainTable table = io::read_grains(grains_h5);
   const Selection selection = select_grains(table, o, grains_h5);
   const size_t count = static_cast<size_t>(o.columns) * o.layers;

@@ -27,46 +27,59 @@ namespace idem::image {
 using config::Range;
 using config::Spec;
 
+const config::OptionTable<SegmentOptions>& SegmentOptions::options() {
+  using O = SegmentOptions;
+  static const config::OptionTable<O> table{{
+      {"voxel_size", &O::voxel_size,
+       {"m", Range::non_negative(), "edge of a cubic voxel; 0: from the input's voxel_size attribute (HDF5)"}},
+      {"dataset", &O::dataset, {"", {}, "HDF5 input: the 3D dataset; empty: /image, or the only 3D dataset"}},
+      {"invert", &O::invert, {"", {}, "grains are darker than the pore"}},
+      config::choice("denoise", &O::denoise,
+                     config::names({{"none", ""}, {"median", "cv::medianBlur"}, {"nlmeans", "cv::fastNlMeansDenoising"}}),
+                     {"", {}, "slice-wise denoising before thresholding"}),
+      {"median_size", &O::median_size, {"voxels", Range::values({3, 5}), "median window edge"}},
+      {"nlmeans_h", &O::nlmeans_h,
+       {"intensity", Range::non_negative(), "non-local means strength; 0: the estimated noise sd"}},
+      config::choice("threshold", &O::threshold,
+                     config::names({{"otsu", "Otsu's method"},
+                                    {"value", "threshold_value"},
+                                    {"porosity", "the value that gives target_porosity"}}),
+                     {"", {}, "how solid is told from pore"}),
+      {"threshold_value", &O::threshold_value,
+       {"intensity", Range::any(), "with threshold: value (required); voxels brighter are solid (darker with invert)"}},
+      {"target_porosity", &O::target_porosity,
+       {"", Range::closed(0, 1), "with threshold: porosity (required); the pore fraction to reach"}},
+      {"fill_holes", &O::fill_holes, {"", {}, "fill pores not connected to the volume's faces"}},
+      {"connectivity", &O::connectivity, {"", Range::values({6, 26}), "solid connectivity"}},
+      {"marker_h", &O::marker_h,
+       {"voxels or m", Range::non_negative(),
+        "h-maxima depth: a distance-map maximum seeds a grain only if it stands this far above the saddle "
+        "to a higher one"}},
+      config::choice("marker_h_unit", &O::marker_h_unit, config::names({{"voxels", ""}, {"m", ""}}),
+                     {"", {}, "unit of marker_h"}),
+      {"merge_ratio", &O::merge_ratio,
+       {"", Range::non_negative(),
+        "merge two labels whose interface area is at least this times the equivalent-sphere cross-section "
+        "of the smaller; 0: no merging"}},
+      {"min_grain_voxels", &O::min_grain_voxels, {"voxels", Range::at_least(0), "smaller grains are dropped"}},
+      {"drop_border_grains", &O::drop_border_grains, {"", {}, "drop grains with a voxel on a face of the volume"}},
+      {"memory_limit", &O::memory_limit,
+       {"bytes", Range::non_negative(), "memory the run may use; 0: what the system has available"}},
+  }};
+  return table;
+}
+
 void SegmentOptions::read(config::Section& root) {
   config::Section s = root.section("segment", "CT scan to grain labels (threshold, distance map, watershed)");
-  s.read("voxel_size", voxel_size,
-         {"m", Range::non_negative(), "edge of a cubic voxel; 0: from the input's voxel_size attribute (HDF5)"});
-  s.read("dataset", dataset, {"", {}, "HDF5 input: the 3D dataset; empty: /image, or the only 3D dataset"});
-  s.read("invert", invert, {"", {}, "grains are darker than the pore"});
-  s.read_choice("denoise", denoise, {"none", "median", "nlmeans"},
-                {"", {}, "slice-wise denoising before thresholding (cv::medianBlur, cv::fastNlMeansDenoising)"});
-  s.read("median_size", median_size, {"voxels", Range::closed(3, 5), "median window edge, 3 or 5"});
-  s.read("nlmeans_h", nlmeans_h,
-         {"intensity", Range::non_negative(), "non-local means strength; 0: the estimated noise sd"});
-  s.read_choice("threshold", threshold, {"otsu", "value", "porosity"},
-                {"", {}, "how solid is told from pore: Otsu's method, threshold_value, or target_porosity"});
-  s.read("threshold_value", threshold_value,
-         {"intensity", Range::any(),
-          "with threshold: value (required); voxels brighter are solid (darker with invert)"});
-  s.read("target_porosity", target_porosity,
-         {"", Range::closed(0, 1), "with threshold: porosity (required); the pore fraction to reach"});
-  s.read("fill_holes", fill_holes, {"", {}, "fill pores not connected to the volume's faces"});
-  s.read("connectivity", connectivity, {"", Range::closed(6, 26), "solid connectivity, 6 or 26"});
-  s.read("marker_h", marker_h,
-         {"voxels or m", Range::non_negative(),
-          "h-maxima depth: a distance-map maximum seeds a grain only if it stands this far above the saddle "
-          "to a higher one"});
-  s.read_choice("marker_h_unit", marker_h_unit, {"voxels", "m"}, {"", {}, "unit of marker_h"});
-  s.read("merge_ratio", merge_ratio,
-         {"", Range::non_negative(),
-          "merge two labels whose interface area is at least this times the equivalent-sphere cross-section "
-          "of the smaller; 0: no merging"});
-  s.read("min_grain_voxels", min_grain_voxels, {"voxels", Range::at_least(0), "smaller grains are dropped"});
-  s.read("drop_border_grains", drop_border_grains, {"", {}, "drop grains with a voxel on a face of the volume"});
-  s.read("memory_limit", memory_limit,
-         {"bytes", Range::non_negative(), "memory the run may use; 0: what the system has available"});
-  if (median_size != 3 && median_size != 5) s.fail("median_size", cat("is ", median_size, "; use 3 or 5"));
-  if (connectivity != 6 && connectivity != 26) s.fail("connectivity", cat("is ", connectivity, "; use 6 or 26"));
+  options().read(s, *this);
+  // What the user must give with a threshold rule (a struct filled in code has its defaults).
   if (threshold == "value" && !s.has("threshold_value"))
     s.fail("threshold", "is 'value' but segment.threshold_value is not given");
   if (threshold == "porosity" && !s.has("target_porosity"))
     s.fail("threshold", "is 'porosity' but segment.target_porosity is not given");
 }
+
+void SegmentOptions::check() const { options().check(*this, "segment"); }
 
 namespace {
 
@@ -149,6 +162,7 @@ void check_memory(std::uint64_t needed, double memory_limit, const std::string& 
 }
 
 SegmentResult segment_image(CtImage ct, double voxel_size, const SegmentOptions& o) {
+  o.check();
   Timer total;
   SegmentResult result;
   SegmentReport& rep = result.report;

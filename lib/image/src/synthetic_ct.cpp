@@ -28,65 +28,93 @@ namespace fs = std::filesystem;
 using config::Range;
 using config::Spec;
 
+const config::OptionTable<SyntheticCtOptions>& SyntheticCtOptions::options() {
+  using O = SyntheticCtOptions;
+  static const config::OptionTable<O> table{
+      {
+          {"seed", &O::seed, {"", Range::at_least(0), "random seed; the same seed gives identical files"}},
+          {"size", &O::size, {"voxels", Range::closed(8, 2048), "image size along x, y, z"}},
+          {"voxel_size", &O::voxel_size, {"m", Range::positive(), "edge of a cubic voxel"}},
+          {"grain_count", &O::grain_count, {"", Range::closed(1, 100000), "grains placed in the box"}},
+          {"mean_diameter", &O::mean_diameter, {"m", Range::positive(), "median equal-volume diameter"}},
+          {"diameter_spread", &O::diameter_spread, {"", Range::closed(0, 1), "standard deviation of ln(d)"}},
+          {"elongation", &O::elongation, {"", Range::open_closed(0.2, 1), "mean b/a"}},
+          {"flatness", &O::flatness, {"", Range::open_closed(0.2, 1), "mean c/b"}},
+          {"axis_ratio_spread", &O::axis_ratio_spread, {"", Range::closed(0, 0.3), "sd of b/a and c/b"}},
+          {"roughness", &O::roughness, {"", Range::closed(0, 0.4), "sd of the log-radius perturbation"}},
+          {"spectral_exponent", &O::spectral_exponent, {"", Range::closed(0, 8), "C_l ~ l^-nu"}},
+          {"max_degree", &O::max_degree, {"", Range::closed(2, 40), "highest spherical-harmonic degree"}},
+          {"contact_overlap", &O::contact_overlap, {"", Range::closed(0, 0.3), "packing overlap, fraction of the radius sum"}},
+          {"pore_level", &O::pore_level, {"", Range::closed(0, 1), "pore intensity, fraction of 65535"}},
+          {"solid_level", &O::solid_level, {"", Range::closed(0, 1), "grain intensity, fraction of 65535"}},
+          {"grain_level_spread", &O::grain_level_spread, {"", Range::closed(0, 0.5), "grain-to-grain intensity sd"}},
+          {"blur", &O::blur, {"voxels", Range::closed(0, 5), "point-spread function sd"}},
+          {"noise", &O::noise, {"", Range::closed(0, 0.5), "noise sd, fraction of 65535"}},
+          {"drift", &O::drift, {"", Range::closed(-0.5, 0.5), "relative intensity change along z"}},
+          {"cupping", &O::cupping, {"", Range::closed(0, 0.5), "relative dip at the axis"}},
+          {"supersampling", &O::supersampling, {"", Range::closed(1, 6), "sub-samples per voxel edge"}},
+          {"min_diameter", &O::min_diameter, {"m", Range::non_negative(), "smallest grain diameter, redrawn below (0: none)"}},
+          {"max_diameter", &O::max_diameter, {"m", Range::non_negative(), "largest grain diameter, redrawn above (0: none)"}},
+          {"shell_fraction", &O::shell_fraction, {"", Range::closed(0, 1), "fraction of the grains that are hollow shells"}},
+          {"shell_thickness", &O::shell_thickness, {"", Range::closed(0.02, 0.95), "shell wall, fraction of the grain radius"}},
+          {"shell_opening", &O::shell_opening, {"", Range::closed(0, 0.9), "fraction of each shell cut away by a plane"}},
+          {"pores_per_grain", &O::pores_per_grain, {"", Range::closed(0, 50), "mean intragranular pores per grain (Poisson)"}},
+          {"pore_radius", &O::pore_radius, {"", Range::open_closed(0, 0.5), "median pore radius, fraction of the grain radius"}},
+          {"pore_radius_spread", &O::pore_radius_spread, {"", Range::closed(0, 1), "standard deviation of ln(pore radius)"}},
+          {"dust_count", &O::dust_count, {"", Range::closed(0, 1000000), "dust fragments added to the grains"}},
+          {"dust_min_diameter", &O::dust_min_diameter, {"m", Range::positive(), "smallest dust diameter"}},
+          {"dust_max_diameter", &O::dust_max_diameter, {"m", Range::positive(), "largest dust diameter"}},
+      },
+      {
+          {"solid_level", [](const O& o) -> std::string { return o.solid_level > o.pore_level ? "" : "must be above pore_level"; }},
+          {"max_diameter", [](const O& o) -> std::string {
+             return o.min_diameter > 0 && o.max_diameter > 0 && !(o.max_diameter > o.min_diameter)
+                        ? "must be above min_diameter"
+                        : "";
+           }},
+          // The redrawing must find diameters in [min, max] often enough: at least 1 draw in 1000.
+          config::Rule<O>([](const O& o) -> config::Problem {
+            auto cdf = [&](double d) {
+              return 0.5 * std::erfc(-std::log(d / o.mean_diameter) / (o.diameter_spread * std::sqrt(2.0)));
+            };
+            double mass = 1;
+            if (o.diameter_spread == 0)
+              mass = (o.min_diameter > 0 && o.mean_diameter < o.min_diameter) ||
+                             (o.max_diameter > 0 && o.mean_diameter > o.max_diameter)
+                         ? 0
+                         : 1;
+            else
+              mass = (o.max_diameter > 0 ? cdf(o.max_diameter) : 1.0) - (o.min_diameter > 0 ? cdf(o.min_diameter) : 0.0);
+            if (mass >= 1e-3) return {};
+            return {o.min_diameter > 0 ? "min_diameter" : "max_diameter",
+                    cat("leaves only ", mass,
+                        " of the log-normal diameters in [min_diameter, max_diameter]; at least 0.001 is needed")};
+          }),
+          {"dust_max_diameter", [](const O& o) -> std::string {
+             return o.dust_count > 0 && o.dust_max_diameter < o.dust_min_diameter ? "must not be below dust_min_diameter"
+                                                                                   : "";
+           }},
+          {"dust_min_diameter", [](const O& o) -> std::string {
+             if (o.dust_count == 0 || o.dust_min_diameter / o.voxel_size >= 1) return "";
+             return cat("is only ", o.dust_min_diameter / o.voxel_size, " voxels; at least 1 is needed");
+           }},
+          {"mean_diameter", [](const O& o) -> std::string {
+             const double d_vox = o.mean_diameter / o.voxel_size;
+             if (d_vox < 4) return cat("is only ", d_vox, " voxels; at least 4 are needed");
+             if (d_vox > *std::min_element(o.size.begin(), o.size.end()))
+               return cat("(", d_vox, " voxels) is larger than the image");
+             return "";
+           }},
+      }};
+  return table;
+}
+
 void SyntheticCtOptions::read(config::Section& root) {
   config::Section s = root.section("synth_ct", "synthetic CT scan of a sand pack");
-  s.read("seed", seed, {"", Range::at_least(0), "random seed; the same seed gives identical files"});
-  s.read("size", size, {"voxels", Range::closed(8, 2048), "image size along x, y, z"});
-  s.read("voxel_size", voxel_size, {"m", Range::positive(), "edge of a cubic voxel"});
-  s.read("grain_count", grain_count, {"", Range::closed(1, 100000), "grains placed in the box"});
-  s.read("mean_diameter", mean_diameter, {"m", Range::positive(), "median equal-volume diameter"});
-  s.read("diameter_spread", diameter_spread, {"", Range::closed(0, 1), "standard deviation of ln(d)"});
-  s.read("elongation", elongation, {"", Range::open_closed(0.2, 1), "mean b/a"});
-  s.read("flatness", flatness, {"", Range::open_closed(0.2, 1), "mean c/b"});
-  s.read("axis_ratio_spread", axis_ratio_spread, {"", Range::closed(0, 0.3), "sd of b/a and c/b"});
-  s.read("roughness", roughness, {"", Range::closed(0, 0.4), "sd of the log-radius perturbation"});
-  s.read("spectral_exponent", spectral_exponent, {"", Range::closed(0, 8), "C_l ~ l^-nu"});
-  s.read("max_degree", max_degree, {"", Range::closed(2, 40), "highest spherical-harmonic degree"});
-  s.read("contact_overlap", contact_overlap, {"", Range::closed(0, 0.3), "packing overlap, fraction of the radius sum"});
-  s.read("pore_level", pore_level, {"", Range::closed(0, 1), "pore intensity, fraction of 65535"});
-  s.read("solid_level", solid_level, {"", Range::closed(0, 1), "grain intensity, fraction of 65535"});
-  s.read("grain_level_spread", grain_level_spread, {"", Range::closed(0, 0.5), "grain-to-grain intensity sd"});
-  s.read("blur", blur, {"voxels", Range::closed(0, 5), "point-spread function sd"});
-  s.read("noise", noise, {"", Range::closed(0, 0.5), "noise sd, fraction of 65535"});
-  s.read("drift", drift, {"", Range::closed(-0.5, 0.5), "relative intensity change along z"});
-  s.read("cupping", cupping, {"", Range::closed(0, 0.5), "relative dip at the axis"});
-  s.read("supersampling", supersampling, {"", Range::closed(1, 6), "sub-samples per voxel edge"});
-  s.read("min_diameter", min_diameter, {"m", Range::non_negative(), "smallest grain diameter, redrawn below (0: none)"});
-  s.read("max_diameter", max_diameter, {"m", Range::non_negative(), "largest grain diameter, redrawn above (0: none)"});
-  s.read("shell_fraction", shell_fraction, {"", Range::closed(0, 1), "fraction of the grains that are hollow shells"});
-  s.read("shell_thickness", shell_thickness, {"", Range::closed(0.02, 0.95), "shell wall, fraction of the grain radius"});
-  s.read("shell_opening", shell_opening, {"", Range::closed(0, 0.9), "fraction of each shell cut away by a plane"});
-  s.read("pores_per_grain", pores_per_grain, {"", Range::closed(0, 50), "mean intragranular pores per grain (Poisson)"});
-  s.read("pore_radius", pore_radius, {"", Range::open_closed(0, 0.5), "median pore radius, fraction of the grain radius"});
-  s.read("pore_radius_spread", pore_radius_spread, {"", Range::closed(0, 1), "standard deviation of ln(pore radius)"});
-  s.read("dust_count", dust_count, {"", Range::closed(0, 1000000), "dust fragments added to the grains"});
-  s.read("dust_min_diameter", dust_min_diameter, {"m", Range::positive(), "smallest dust diameter"});
-  s.read("dust_max_diameter", dust_max_diameter, {"m", Range::positive(), "largest dust diameter"});
-  if (!(solid_level > pore_level)) s.fail("solid_level", "must be above pore_level");
-  if (min_diameter > 0 && max_diameter > 0 && !(max_diameter > min_diameter))
-    s.fail("max_diameter", "must be above min_diameter");
-  {
-    // The redrawing must find diameters in [min, max] often enough: at least 1 draw in 1000.
-    auto cdf = [&](double d) { return 0.5 * std::erfc(-std::log(d / mean_diameter) / (diameter_spread * std::sqrt(2.0))); };
-    double mass = 1;
-    if (diameter_spread == 0)
-      mass = (min_diameter > 0 && mean_diameter < min_diameter) || (max_diameter > 0 && mean_diameter > max_diameter) ? 0 : 1;
-    else
-      mass = (max_diameter > 0 ? cdf(max_diameter) : 1.0) - (min_diameter > 0 ? cdf(min_diameter) : 0.0);
-    if (mass < 1e-3)
-      s.fail(min_diameter > 0 ? "min_diameter" : "max_diameter",
-             cat("leaves only ", mass, " of the log-normal diameters in [min_diameter, max_diameter]; at least 0.001 is needed"));
-  }
-  if (dust_count > 0) {
-    if (dust_max_diameter < dust_min_diameter) s.fail("dust_max_diameter", "must not be below dust_min_diameter");
-    if (dust_min_diameter / voxel_size < 1)
-      s.fail("dust_min_diameter", cat("is only ", dust_min_diameter / voxel_size, " voxels; at least 1 is needed"));
-  }
-  const double d_vox = mean_diameter / voxel_size;
-  if (d_vox < 4) s.fail("mean_diameter", cat("is only ", d_vox, " voxels; at least 4 are needed"));
-  if (d_vox > *std::min_element(size.begin(), size.end()))
-    s.fail("mean_diameter", cat("(", d_vox, " voxels) is larger than the image"));
+  options().read(s, *this);
 }
+
+void SyntheticCtOptions::check() const { options().check(*this, "synth_ct"); }
 
 namespace {
 
@@ -486,6 +514,7 @@ void make_pores(const SyntheticCtOptions& o, std::uint64_t grain, Shape& s) {
 }  // namespace
 
 SyntheticCt generate_synthetic_ct(const SyntheticCtOptions& o) {
+  o.check();
   const size_t nx = o.size[0], ny = o.size[1], nz = o.size[2];
   Rng rng(static_cast<std::uint64_t>(o.seed));
   const double r_mean = 0.5 * o.mean_diameter / o.voxel_size;

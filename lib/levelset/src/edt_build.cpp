@@ -29,37 +29,42 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
+const config::OptionTable<EdtBuildOptions>& EdtBuildOptions::options() {
+  using O = EdtBuildOptions;
+  const config::OptionTable<ShapeOptions>& shape = ShapeOptions::options();
+  static const config::OptionTable<O> table{{
+      {"smoothing", &O::smoothing, shape.spec("smoothing")},
+      {"redistance", &O::redistance, shape.spec("redistance")},
+      {"node_spacing", &O::node_spacing, shape.spec("node_spacing")},
+      {"heaviside_width", &O::heaviside_width, shape.spec("heaviside_width")},
+      {"second_order_mass", &O::second_order_mass, shape.spec("second_order_mass")},
+      {"preserve_volume", &O::preserve_volume, shape.spec("preserve_volume")},
+      {"narrow_band", &O::narrow_band, shape.spec("band")},
+      {"min_voxels", &O::min_voxels, {"voxels", Range::closed(8, 1e12), "grains with fewer voxels are skipped"}},
+      {"min_diameter", &O::min_diameter,
+       {"m", Range::at_least(0), "grains with a smaller equivalent diameter are skipped; 0: off"}},
+      {"min_diameter_relative", &O::min_diameter_relative,
+       {"", Range::closed(0, 1), "grains below this fraction of the median equivalent diameter are skipped; 0: off"}},
+      config::choice("border", &O::border,
+                     config::names({{"flag", "keep them, flagged in grains/touches_edge"}, {"drop", "skip them"}}),
+                     {"", {}, "grains cut by the scan's border"}),
+      {"strict", &O::strict, {"", {}, "a grain that cannot be built fails the run (exit 3) instead of being skipped"}},
+      {"max_voxels_per_diameter", &O::max_voxels_per_diameter, shape.spec("max_voxels_per_diameter")},
+      {"samples_per_node", &O::samples_per_node, shape.spec("samples_per_node")},
+      {"relax_iterations", &O::relax_iterations, shape.spec("relax_iterations")},
+      {"curvature_scale", &O::curvature_scale, shape.spec("curvature_scale")},
+      {"corner_margin", &O::corner_margin, shape.spec("corner_margin")},
+      {"seed", &O::seed, {"", Range::at_least(0), "node sampling seed, mixed with each grain id"}},
+  }};
+  return table;
+}
+
 void EdtBuildOptions::read(config::Section& root) {
   config::Section s = root.section("edt_build", "grain labels to level sets, nodes and mass properties");
-  s.read("smoothing", smoothing, {"voxels", Range::closed(0, 5), "Gaussian sigma of the signed distance"});
-  s.read("redistance", redistance,
-         {"", Range::any(), "replace the smoothed phi by the exact distance to its zero level (|grad phi| = 1)"});
-  s.read("node_spacing", node_spacing, {"d", Range::open_closed(0, 1), "surface node spacing, fraction of the equivalent diameter"});
-  s.read("heaviside_width", heaviside_width, {"voxels", Range::closed(0.5, 4), "half-width epsilon of the smoothed Heaviside"});
-  s.read("second_order_mass", second_order_mass, {"", Range::any(), "remove the O(epsilon^2) bias of the Heaviside integrals"});
-  s.read("preserve_volume", preserve_volume, {"", Range::any(), "shift phi so that each grain keeps its voxel volume"});
-  s.read("narrow_band", narrow_band, {"voxels", Range::closed(1, 20), "half-width of the band stored in grains.vdb"});
-  s.read("min_voxels", min_voxels, {"voxels", Range::closed(8, 1e12), "grains with fewer voxels are skipped"});
-  s.read("min_diameter", min_diameter,
-         {"m", Range::at_least(0), "grains with a smaller equivalent diameter are skipped; 0: off"});
-  s.read("min_diameter_relative", min_diameter_relative,
-         {"", Range::closed(0, 1), "grains below this fraction of the median equivalent diameter are skipped; 0: off"});
-  s.read_choice("border", border, {"flag", "drop"},
-                {"", {}, "grains cut by the scan's border: flag them (grains/touches_edge) or drop them"});
-  s.read("strict", strict, {"", Range::any(), "a grain that cannot be built fails the run (exit 3) instead of being skipped"});
-  s.read("max_voxels_per_diameter", max_voxels_per_diameter,
-         {"voxels", Range::closed(0, 1000),
-          "grains larger than this many voxels across are resampled to it before their level set is built; 0: never"});
-  if (max_voxels_per_diameter > 0 && max_voxels_per_diameter < 8)
-    s.fail("max_voxels_per_diameter", "must be 0 (off) or at least 8 voxels");
-  s.read("samples_per_node", samples_per_node, {"", Range::closed(8, 1000), "dense surface samples per node"});
-  s.read("relax_iterations", relax_iterations, {"", Range::closed(0, 100), "node repulsion sweeps"});
-  s.read("curvature_scale", curvature_scale,
-         {"r_in", Range::closed(0, 1), "smoothing under which roundness curvatures are measured, fraction of the inscribed radius"});
-  s.read("corner_margin", corner_margin,
-         {"", Range::closed(0, 0.5), "roundness corners: curvature radius below (1 - margin) x the inscribed radius"});
-  s.read("seed", seed, {"", Range::at_least(0), "node sampling seed, mixed with each grain id"});
+  options().read(s, *this);
 }
+
+void EdtBuildOptions::check() const { options().check(*this, "edt_build"); }
 
 ShapeOptions EdtBuildOptions::shape_options(std::uint32_t id) const {
   ShapeOptions o;
@@ -97,6 +102,7 @@ std::string list_ids(const std::vector<std::uint32_t>& ids, size_t max = 12) {
 
 EdtBuildReport edt_build(const EdtBuildOptions& opt, const std::string& labels_path, const std::string& grains_path,
                          const h5::FileInfo& info) {
+  opt.check();
   EdtBuildReport report;
   io::LabelVolume v = io::read_labels(labels_path);
   const auto shape = v.labels.shape();

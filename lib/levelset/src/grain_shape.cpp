@@ -21,10 +21,6 @@ namespace idem::levelset {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-void require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) throw ConfigError(cat("shape option ", field, " = ", value, " is out of range (allowed: ", range, ")"));
-}
-
 // Calls fn(i, j, k, value) for every node of a field.
 template <class F>
 void for_each_node(const SampledField& f, F&& fn) {
@@ -35,23 +31,38 @@ void for_each_node(const SampledField& f, F&& fn) {
 
 }  // namespace
 
-void ShapeOptions::check() const {
-  require(smoothing >= 0 && smoothing <= 5, "smoothing", smoothing, "[0, 5] voxels");
-  require(node_spacing > 0 && node_spacing <= 1, "node_spacing", node_spacing, "(0, 1] diameters");
-  require(target_volume >= 0, "target_volume", target_volume, ">= 0 m^3");
-  require(node_spacing_length >= 0, "node_spacing_length", node_spacing_length, ">= 0 m");
-  require(heaviside_width >= 0.5 && heaviside_width <= 4, "heaviside_width", heaviside_width, "[0.5, 4] spacings");
-  require(band >= 1 && band <= 20, "band", band, "[1, 20] spacings");
-  require(max_voxels_per_diameter == 0 || (max_voxels_per_diameter >= 8 && max_voxels_per_diameter <= 1000),
-          "max_voxels_per_diameter", max_voxels_per_diameter, "0 (off) or [8, 1000] voxels");
-  require(curvature_scale >= 0 && curvature_scale <= 1, "curvature_scale", curvature_scale,
-          "[0, 1] inscribed radii");
-  require(nodes.samples_per_node >= 8 && nodes.samples_per_node <= 1000, "samples_per_node", nodes.samples_per_node,
-          "[8, 1000]");
-  require(nodes.relax_iterations >= 0 && nodes.relax_iterations <= 100, "relax_iterations", nodes.relax_iterations,
-          "[0, 100]");
-  require(nodes.newton_steps >= 1 && nodes.newton_steps <= 50, "newton_steps", nodes.newton_steps, "[1, 50]");
+const config::OptionTable<ShapeOptions>& ShapeOptions::options() {
+  using config::Range;
+  using O = ShapeOptions;
+  static const config::OptionTable<O> table{{
+      {"smoothing", &O::smoothing, {"voxels", Range::closed(0, 5), "Gaussian sigma of the signed distance"}},
+      {"redistance", &O::redistance,
+       {"", {}, "replace the smoothed phi by the exact distance to its zero level (|grad phi| = 1)"}},
+      {"node_spacing", &O::node_spacing,
+       {"d", Range::open_closed(0, 1), "surface node spacing, fraction of the equivalent diameter"}},
+      {"node_spacing_length", &O::node_spacing_length, {"m", Range::non_negative(), "node spacing; > 0 overrides node_spacing"}},
+      {"heaviside_width", &O::heaviside_width,
+       {"voxels", Range::closed(0.5, 4), "half-width epsilon of the smoothed Heaviside"}},
+      {"second_order_mass", &O::second_order_mass, {"", {}, "remove the O(epsilon^2) bias of the Heaviside integrals"}},
+      {"preserve_volume", &O::preserve_volume, {"", {}, "shift phi so that each grain keeps its voxel volume"}},
+      {"target_volume", &O::target_volume, {"m^3", Range::non_negative(), "the volume to preserve; 0: the mask's"}},
+      {"band", &O::band, {"voxels", Range::closed(1, 20), "narrow-band half-width (grid margin, band stored in grains.vdb)"}},
+      {"max_voxels_per_diameter", &O::max_voxels_per_diameter,
+       {"voxels", Range::closed(8, 1000).or_value(0),
+        "grains larger than this many voxels across are resampled to it before their level set is built; 0: never"}},
+      {"curvature_scale", &O::curvature_scale,
+       {"r_in", Range::closed(0, 1),
+        "smoothing under which roundness curvatures are measured, fraction of the inscribed radius"}},
+      {"corner_margin", &O::corner_margin,
+       {"", Range::closed(0, 0.5), "roundness corners: curvature radius below (1 - margin) x the inscribed radius"}},
+      {"samples_per_node", &O::nodes, &NodeOptions::samples_per_node, {"", Range::closed(8, 1000), "dense surface samples per node"}},
+      {"relax_iterations", &O::nodes, &NodeOptions::relax_iterations, {"", Range::closed(0, 100), "node repulsion sweeps"}},
+      {"newton_steps", &O::nodes, &NodeOptions::newton_steps, {"", Range::closed(1, 50), "Newton steps per projection"}},
+  }};
+  return table;
 }
+
+void ShapeOptions::check() const { options().check(*this, "shape"); }
 
 namespace {
 

@@ -25,31 +25,60 @@ namespace idem::sweep {
 
 using config::Range;
 
+namespace {
+
+// The conditions' one name table, in the order the runs are planned.
+const config::Choices<std::string>& condition_names() {
+  static const config::Choices<std::string> table =
+      config::names({{"dry", "the grains alone"}, {"wet", "CFD-iDEM, with wet_config merged last"}});
+  return table;
+}
+
+}  // namespace
+
+const config::OptionTable<SweepOptions>& SweepOptions::options() {
+  using O = SweepOptions;
+  static const config::OptionTable<O> table{
+      {
+          config::path("assemblies", &O::assemblies, {"", {}, "folder of the Mxx.h5 assemblies (assemble-column's output)"}),
+          {"morphologies", &O::morphologies, {"", Range::closed(1, 999), "members to run; empty: 1-20"}},
+          {"conditions", &O::conditions, {"", {}, cat(join(condition_names().names(), ", "), ", or both")}},
+          {"end_time", &O::end_time, {"s", Range::positive(), "simulate.end_time of every run"}},
+          config::path("wet_config", &O::wet_config, {"", {}, "configuration merged after the -c files for the wet runs"}),
+          {"analyze", &O::analyze, {"", {}, "run analyze over all the runs on rank 0 at the end"}},
+          {"force", &O::force, {"", {}, "rerun runs whose output exists (otherwise they are kept)"}},
+          {"wet_cost", &O::wet_cost, {"", Range::positive(), "a wet run's cost in dry runs, for the assignment to ranks"}},
+          {"checkpoint_interval", &O::checkpoint_interval,
+           {"min", Range::non_negative(),
+            "wall-clock minutes between each run's checkpoints; a stopped sweep restarts its unfinished runs from them; "
+            "0: none"}},
+      },
+      {
+          {"conditions", [](const O& o) -> std::string {
+             if (o.conditions.empty()) return "give dry, wet or both";
+             for (std::size_t i = 0; i < o.conditions.size(); ++i) {
+               if (std::string p = condition_names().problem(o.conditions[i]); !p.empty()) return p;
+               for (std::size_t j = 0; j < i; ++j)
+                 if (o.conditions[i] == o.conditions[j]) return cat("'", o.conditions[i], "' is given twice");
+             }
+             return "";
+           }},
+          {"morphologies", [](const O& o) -> std::string {
+             for (std::size_t i = 0; i < o.morphologies.size(); ++i)
+               for (std::size_t j = 0; j < i; ++j)
+                 if (o.morphologies[i] == o.morphologies[j]) return cat("member ", o.morphologies[i], " is given twice");
+             return "";
+           }},
+      }};
+  return table;
+}
+
 void SweepOptions::read(config::Section& root) {
   config::Section s = root.section("sweep", "the collapse sweep over MPI ranks (the sweep tool)");
-  s.read_path("assemblies", assemblies, {"", {}, "folder of the Mxx.h5 assemblies (assemble-column's output)"});
-  s.read("morphologies", morphologies, {"", Range::closed(1, 999), "members to run; empty: 1-20"});
-  s.read("conditions", conditions, {"", {}, "dry, wet, or both"});
-  if (conditions.empty()) s.fail("conditions", "give dry, wet or both");
-  for (const std::string& c : conditions)
-    if (c != "dry" && c != "wet")
-      s.fail("conditions", cat("unknown condition '", c, "' (valid: dry, wet)", did_you_mean(c, {"dry", "wet"})));
-  for (std::size_t i = 0; i < conditions.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (conditions[i] == conditions[j]) s.fail("conditions", cat("'", conditions[i], "' is given twice"));
-  s.read("end_time", end_time, {"s", Range::positive(), "simulate.end_time of every run"});
-  s.read_path("wet_config", wet_config, {"", {}, "configuration merged after the -c files for the wet runs"});
-  s.read("analyze", analyze, {"", {}, "run analyze over all the runs on rank 0 at the end"});
-  s.read("force", force, {"", {}, "rerun runs whose output exists (otherwise they are kept)"});
-  s.read("wet_cost", wet_cost, {"", Range::positive(), "a wet run's cost in dry runs, for the assignment to ranks"});
-  s.read("checkpoint_interval", checkpoint_interval,
-         {"min", Range::non_negative(),
-          "wall-clock minutes between each run's checkpoints; a stopped sweep restarts its unfinished runs from them; "
-          "0: none"});
-  for (std::size_t i = 0; i < morphologies.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (morphologies[i] == morphologies[j]) s.fail("morphologies", cat("member ", morphologies[i], " is given twice"));
+  options().read(s, *this);
 }
+
+void SweepOptions::check() const { options().check(*this, "sweep"); }
 
 std::vector<Task> plan(const SweepOptions& options, const std::string& out_dir) {
   std::vector<int> members = options.morphologies;
@@ -59,7 +88,7 @@ std::vector<Task> plan(const SweepOptions& options, const std::string& out_dir) 
   }
   std::sort(members.begin(), members.end());
   std::vector<Task> tasks;
-  for (const char* condition : {"dry", "wet"}) {
+  for (const std::string& condition : condition_names().names()) {
     if (std::find(options.conditions.begin(), options.conditions.end(), condition) == options.conditions.end()) continue;
     for (int m : members) {
       Task t;
@@ -184,6 +213,7 @@ int run_task(const Task& task, const SweepOptions& options, const std::vector<st
 }  // namespace
 
 void run_sweep(const SweepOptions& options, io::Context& ctx) {
+  options.check();
   const int rank = ctx.mpi().rank(), ranks = ctx.mpi().size();
   const std::string out_dir = ctx.output();
   if (options.assemblies.empty())

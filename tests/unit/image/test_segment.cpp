@@ -263,7 +263,16 @@ TEST(Segment, OptionsCheckThemselves) {
   };
   EXPECT_NE(fails({"segment.threshold=value"}).find("threshold_value is not given"), std::string::npos);
   EXPECT_NE(fails({"segment.threshold=porosity"}).find("target_porosity is not given"), std::string::npos);
-  EXPECT_NE(fails({"segment.connectivity=18"}).find("use 6 or 26"), std::string::npos);
+  EXPECT_NE(fails({"segment.connectivity=18"}).find("value 18 is out of range; allowed: 6 or 26"), std::string::npos);
+  // The same words for options set in code.
+  image::SegmentOptions bad;
+  bad.connectivity = 18;
+  try {
+    bad.check();
+    ADD_FAILURE() << "connectivity 18 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "segment.connectivity: value 18 is out of range; allowed: 6 or 26");
+  }
   EXPECT_NE(fails({"segment.threshold=triangle"}).find("otsu"), std::string::npos);
   EXPECT_EQ(fails({"segment.threshold=porosity", "segment.target_porosity=0.35"}), "");
 }

@@ -31,6 +31,7 @@
 #include "idem/analysis/fit.hpp"
 #include "idem/analysis/measures.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 #include "idem/io/h5.hpp"
 
 namespace idem::io {
@@ -49,7 +50,11 @@ struct AnalyzeOptions {
   bool plots = true;          // write the PNG figures
   bool paraview = true;       // write RUN.xdmf + RUN.paraview.h5
 
+  // The keys of `analyze` and their ranges (options.hpp).
+  static const config::OptionTable<AnalyzeOptions>& options();
   void read(config::Section& root);
+  // ConfigError "analyze.KEY: ..." unless every value is usable (analyze() checks).
+  void check() const;
   DepositRule deposit_rule() const { return {deposit_gap, rest_speed}; }
 };
 
@@ -63,7 +68,8 @@ struct AnalysisResult {
 
 // The whole analysis, in process: reads `runs`, writes into `results` (created). `info` gives the
 // root attributes of the HDF5 files written (creator, config, inputs). SchemaError / IoError
-// (exit 2) for a file that is not a run or a run without frames, before anything is written.
+// (exit 2) for a file that is not a run or a run without frames, before anything is written;
+// ConfigError for options out of range.
 AnalysisResult analyze(const std::vector<std::string>& runs, const std::filesystem::path& results,
                        const AnalyzeOptions& options, const h5::FileInfo& info = {});
 

@@ -59,6 +59,7 @@
 
 #include "idem/io/assembly_file.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 #include "idem/io/grains_file.hpp"
 
 namespace idem::io {
@@ -91,7 +92,11 @@ struct AssembleOptions {
   double smoothing = 1.0;          // voxels, σ for the morphed members' level sets
   double node_spacing = 0.1;       // fraction of the diameter
 
+  // The keys of `assemble`, their ranges and rules (options.hpp).
+  static const config::OptionTable<AssembleOptions>& options();
   void read(config::Section& root);
+  // ConfigError "assemble.KEY: ..." unless every value is usable (build_series checks).
+  void check() const;
 };
 
 struct SeriesSummary {
@@ -140,7 +145,7 @@ struct ColumnReport {
 // Builds the members of the series listed in options.morphologies (all by default). Returns one
 // Assembly per member, in that order, fills `summary` (one row per member built: 1, the
 // requested ones and the last, which set the friction law) and `report`. Only the grains the
-// column uses are read from grains.vdb.
+// column uses are read from grains.vdb. ConfigError for options out of range.
 std::vector<io::Assembly> build_series(const std::string& grains_h5, const AssembleOptions& options,
                                        std::vector<SeriesSummary>* summary = nullptr,
                                        ColumnReport* report = nullptr);

@@ -17,6 +17,7 @@
 
 #include "idem/image/stack_io.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 #include "idem/io/labels_file.hpp"
 
 namespace idem::io {
@@ -55,7 +56,11 @@ struct SegmentOptions {
   bool drop_border_grains = false;   // drop grains with a voxel on a face of the volume
   double memory_limit = 0;           // bytes the run may use; 0: the memory available
 
+  // The keys of `segment`, their ranges and names (options.hpp).
+  static const config::OptionTable<SegmentOptions>& options();
   void read(config::Section& root);
+  // ConfigError "segment.KEY: ..." unless every value is usable (segment_image checks).
+  void check() const;
 };
 
 struct SegmentReport {
@@ -79,7 +84,8 @@ struct SegmentResult {
   SegmentReport report;
 };
 
-// Segments an image already in memory (consumed). voxel_size in m (> 0).
+// Segments an image already in memory (consumed). voxel_size in m (> 0). ConfigError for
+// options out of range (SegmentOptions::check).
 SegmentResult segment_image(CtImage ct, double voxel_size, const SegmentOptions& options);
 
 // Probes `path`, resolves the voxel size (options, else the file's), checks the memory estimate

@@ -39,6 +39,7 @@
 
 #include "idem/core/array3.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 #include "idem/io/labels_file.hpp"
 
 namespace idem::io {
@@ -86,7 +87,11 @@ struct SyntheticCtOptions {
   double dust_min_diameter = 80e-6;      // m, smallest dust equal-volume diameter
   double dust_max_diameter = 160e-6;     // m, largest dust equal-volume diameter
 
+  // The keys of `synth_ct`, their ranges and the rules between them (options.hpp).
+  static const config::OptionTable<SyntheticCtOptions>& options();
   void read(config::Section& root);
+  // ConfigError "synth_ct.KEY: ..." unless every value is usable (generate_synthetic_ct checks).
+  void check() const;
 };
 
 // What a label is: written as /grains/kind in truth.h5.
@@ -119,6 +124,7 @@ struct SyntheticCt {
   double pore_volume = 0;  // m^3, nominal volume of the pores in the labels present
 };
 
+// ConfigError for options out of range (SyntheticCtOptions::check).
 SyntheticCt generate_synthetic_ct(const SyntheticCtOptions& options);
 
 // The synth-ct tool: writes OUT/slices/slice_NNNN.tif, OUT/truth.h5 and OUT/synth_ct.yaml.

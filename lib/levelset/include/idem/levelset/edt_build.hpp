@@ -63,7 +63,11 @@ struct EdtBuildOptions {
   double corner_margin = 0.05;   // roundness corners: radius below (1 − margin)·r_in
   long seed = 0;                 // node sampling seed (mixed with each grain's id)
 
+  // The keys of `edt_build` (the shape's quantities with ShapeOptions' specs), options.hpp.
+  static const config::OptionTable<EdtBuildOptions>& options();
   void read(config::Section& root);
+  // ConfigError "edt_build.KEY: ..." unless every value is usable (edt_build() checks its options).
+  void check() const;
   // The per-grain shape options for grain `id`.
   ShapeOptions shape_options(std::uint32_t id) const;
 };

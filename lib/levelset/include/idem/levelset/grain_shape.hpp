@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "idem/core/array3.hpp"
+#include "idem/io/options.hpp"
 #include "idem/levelset/grid.hpp"
 #include "idem/levelset/morphology.hpp"
 #include "idem/levelset/nodes.hpp"
@@ -67,7 +68,10 @@ struct ShapeOptions {
   double corner_margin = 0.05;   // corners: radius below (1 − margin)·r_in (morphology.hpp)
   std::uint64_t seed = 0;        // node sampling seed
   NodeOptions nodes;
-  // ConfigError naming the field and its range unless every value is usable.
+  // Every field but seed, with its unit and range (options.hpp); edt_build, the scene's level
+  // sets and assemble-column declare their keys for these quantities with the same specs.
+  static const config::OptionTable<ShapeOptions>& options();
+  // ConfigError "shape.FIELD: value ... is out of range; allowed: ..." unless every value is usable.
   void check() const;
 };
 

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 
 namespace idem::io {
 class Context;
@@ -43,8 +44,12 @@ struct SweepOptions {
   double wet_cost = 6;                          // a wet run's cost in dry runs (the assignment)
   double checkpoint_interval = 10;              // min between each run's checkpoints; 0: none
 
+  // The keys of `sweep`, their ranges and rules (options.hpp).
+  static const config::OptionTable<SweepOptions>& options();
   // Reads root.sweep; ConfigError naming the key.
   void read(config::Section& root);
+  // ConfigError "sweep.KEY: ..." unless every value is usable (run_sweep checks).
+  void check() const;
 };
 
 // One run of the sweep.
