@@ -1,18 +1,12 @@
 #include "idem/cfd/grid.hpp"
 
+#include "idem/cfd/options.hpp"
+
 #include <algorithm>
 
 namespace idem::cfd {
 
-const char* boundary_type_name(BoundaryType type) {
-  switch (type) {
-    case BoundaryType::kWall: return "wall";
-    case BoundaryType::kSlip: return "slip";
-    case BoundaryType::kPeriodic: return "periodic";
-    case BoundaryType::kOutlet: return "outlet";
-  }
-  return "?";
-}
+const char* boundary_type_name(BoundaryType type) { return boundary_types().name(type).c_str(); }
 
 const char* face_name(int face) {
   static const char* kNames[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};

@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 
+#include "idem/cfd/options.hpp"
 #include "idem/core/error.hpp"
 #include "idem/core/parallel.hpp"
 #include "idem/core/strings.hpp"
@@ -602,7 +603,7 @@ std::unique_ptr<PoissonSolver> PoissonSolver::create(const std::string& kind, co
   }
   if (kind == "fft3") return std::make_unique<FftPoisson>(grid, axes, planner);
   if (kind == "cg") return std::make_unique<CgPoisson>(grid, axes, cg_tolerance);
-  throw ConfigError(cat("unknown pressure solver '", kind, "'; valid: fft, fft3, cg"));
+  throw ConfigError(cat("pressure solver: ", pressure_solvers().problem(kind)));
 }
 
 }  // namespace idem::cfd

@@ -20,110 +20,71 @@ using config::Section;
 
 // ------------------------------------------------------------------------------ options
 
-void CouplingOptions::read(Section& root) {
-  Section s = root.section("coupling", "the resolved CFD-iDEM coupling of a wet run (grains in scene.fluid)");
-  s.read_auto("cells_per_diameter", cells_per_diameter,
-              {"", Range::positive(),
-               "fluid cells per mean grain diameter, replacing scene.fluid.cells; auto: scene.fluid.cells as given"});
-  std::optional<double> substeps;
-  if (dem_substeps) substeps = *dem_substeps;
-  s.read_auto("dem_substeps", substeps,
-              {"", Range::closed(1, 1e6), "DEM steps per fluid step; auto: the fewest within the DEM's stable step"});
-  if (substeps) {
-    if (*substeps != std::floor(*substeps)) s.fail("dem_substeps", cat("expected a whole number, got ", *substeps));
-    dem_substeps = static_cast<int>(*substeps);
-  } else {
-    dem_substeps.reset();
-  }
-  std::string rule = imposition_name(imposition);
-  s.read_choice("imposition", rule, {"threshold", "interpolated", "blend"},
-                {"", Range::any(), "interpolated: rigid inside, linear reconstruction from the surface outside; "
-                                   "threshold: faces at least `threshold` solid move with the grain; blend: every covered "
-                                   "face by its solid fraction (grows the grain by up to h/2 over many steps)"});
-  imposition = parse_imposition(rule, s.child_path("imposition"));
-  s.read("threshold", threshold,
-         {"", Range::open_closed(0, 1), "imposition threshold: faces whose control volume is at least this solid move "
-                                        "with the grain (0.15: drag and torque within 3 % at 4 and 8 cells per d)"});
-  s.read("subtract_shell_added_mass", subtract_shell_added_mass,
-         {"", {}, "rigid inertia form: give back the potential added mass of the held shell beyond the grain's volume"});
-  s.read("forcing_iterations", forcing_iterations,
-         {"", Range::closed(1, 10), "imposition and projection passes per RK stage (2 or more: multi-direct forcing)"});
-  std::string inertia = internal_inertia == InternalInertia::kRigid   ? "rigid"
-                         : internal_inertia == InternalInertia::kFluid ? "fluid"
-                                                                       : "off";
-  s.read_choice("internal_inertia", inertia, {"rigid", "fluid", "off"},
-                {"", Range::any(), "rho_f d/dt of the fluid momentum inside each grain: rigid (rho_f V dv/dt, "
-                                   "Uhlmann 2005), fluid (the sum over its faces, Kempe & Froehlich 2012: wrong at "
-                                   "Re of the hundreds), off"});
-  internal_inertia = inertia == "rigid" ? InternalInertia::kRigid
-                     : inertia == "fluid" ? InternalInertia::kFluid
-                                          : InternalInertia::kOff;
-  s.read("grain_courant", grain_courant,
-         {"cells", Range::open_closed(0, 1), "automatic fluid step: a grain surface moves at most this far per step"});
-  s.read("response_fraction", response_fraction,
-         {"", Range::open_closed(0, 1), "automatic fluid step: at most this fraction of a grain's Stokes response time"});
-  s.read("grain_courant_limit", grain_courant_limit,
-         {"cells", Range::positive(), "stop (exit 3) when a grain surface moves farther in one fluid step"});
-  s.read("min_density_ratio", min_density_ratio,
-         {"", Range::positive(), "grains with rho_s/rho_f below this (plus 1 with internal_inertia: off) are refused"});
-  s.read("max_load_ratio", max_load_ratio,
-         {"", Range::positive(), "stop (exit 3) when a grain's hydrodynamic force exceeds this many times its weight"});
-  s.read_auto("fluid_output_interval", fluid_output_interval,
-              {"s", Range::positive(), "time between fluid snapshots of a wet run; auto: simulate.output_interval"});
-  s.read("tank_length", tank_length,
-         {"d", Range::closed(1, 1e4), "assembly without scene.fluid.box: tank length along x from the back wall"});
-  s.read("tank_headroom", tank_headroom,
-         {"d", Range::closed(0, 1e4), "assembly without scene.fluid.box: water above the top of the column"});
-  Section f = s.section("solid_fraction", "the grains' solid fraction in the fluid cells (sub-cubes, 8-corner rule)");
-  f.read("subdivisions", solid_fraction.subdivisions,
-         {"", Range::closed(2, 64), "sub-cubes per cell edge (even)"});
-  std::string corner = corner_rule_name(solid_fraction.rule);
-  f.read_choice("rule", corner, {"corner_count", "level_set_weighted"},
-                {"", Range::any(), "corner_count: the paper's inside corners / 8; level_set_weighted: Kempe & Froehlich"});
-  solid_fraction.rule = parse_corner_rule(corner, f.child_path("rule"));
-  f.read("seed_from_nodes", solid_fraction.seed_from_nodes, {"", {}, "also start the flood fill from the surface nodes"});
-  f.read("reuse_tolerance", solid_fraction.reuse_tolerance,
-         {"cells", Range::closed(0, 0.5), "a grain that moved less keeps its coverage (0: recompute every step)"});
-  f.read("skip_uniform_cells", solid_fraction.skip_uniform_cells,
-         {"", {}, "take provably solid or empty cells as 1 or 0 without sub-cubes"});
-  if (solid_fraction.subdivisions % 2 != 0)
-    f.fail("subdivisions", cat("must be even (each half cell, so each MAC face's control volume, is whole sub-cubes), got ",
-                               solid_fraction.subdivisions));
-  if (grain_courant > grain_courant_limit)
-    s.fail("grain_courant", cat(grain_courant, " cells per step exceeds grain_courant_limit ", grain_courant_limit,
-                                ": every automatic step would stop the run"));
+const config::Choices<CouplingOptions::InternalInertia>& internal_inertias() {
+  using I = CouplingOptions::InternalInertia;
+  static const config::Choices<I> table{
+      {I::kRigid, "rigid", "rho_f V dv/dt, Uhlmann 2005"},
+      {I::kFluid, "fluid", "the sum over its faces, Kempe & Froehlich 2012: wrong at Re of the hundreds"},
+      {I::kOff, "off", "none"},
+  };
+  return table;
 }
 
-void CouplingOptions::check() const {
-  solid_fraction.check();
-  if (cells_per_diameter && !(*cells_per_diameter > 0 && std::isfinite(*cells_per_diameter)))
-    throw ConfigError(cat("coupling.cells_per_diameter must be > 0, got ", *cells_per_diameter));
-  if (dem_substeps && (*dem_substeps < 1 || *dem_substeps > 1000000))
-    throw ConfigError(cat("coupling.dem_substeps must be in [1, 1e6], got ", *dem_substeps));
-  if (forcing_iterations < 1 || forcing_iterations > 10)
-    throw ConfigError(cat("coupling.forcing_iterations must be in [1, 10], got ", forcing_iterations));
-  if (!(threshold > 0 && threshold <= 1))
-    throw ConfigError(cat("coupling.threshold must be in (0, 1], got ", threshold));
-  if (!(grain_courant > 0 && grain_courant <= 1))
-    throw ConfigError(cat("coupling.grain_courant must be in (0, 1] cells, got ", grain_courant));
-  if (!(grain_courant_limit > 0) || !std::isfinite(grain_courant_limit))
-    throw ConfigError(cat("coupling.grain_courant_limit must be > 0 cells, got ", grain_courant_limit));
-  if (grain_courant > grain_courant_limit)
-    throw ConfigError(cat("coupling.grain_courant (", grain_courant, ") exceeds coupling.grain_courant_limit (",
-                          grain_courant_limit, ")"));
-  if (!(response_fraction > 0 && response_fraction <= 1))
-    throw ConfigError(cat("coupling.response_fraction must be in (0, 1], got ", response_fraction));
-  if (!(max_load_ratio > 0))
-    throw ConfigError(cat("coupling.max_load_ratio must be > 0, got ", max_load_ratio));
-  if (!(min_density_ratio > 0) || !std::isfinite(min_density_ratio))
-    throw ConfigError(cat("coupling.min_density_ratio must be > 0, got ", min_density_ratio));
-  if (fluid_output_interval && !(*fluid_output_interval > 0 && std::isfinite(*fluid_output_interval)))
-    throw ConfigError(cat("coupling.fluid_output_interval must be > 0 s, got ", *fluid_output_interval));
-  if (!(tank_length >= 1 && tank_length <= 1e4))
-    throw ConfigError(cat("coupling.tank_length must be in [1, 1e4] diameters, got ", tank_length));
-  if (!(tank_headroom >= 0 && tank_headroom <= 1e4))
-    throw ConfigError(cat("coupling.tank_headroom must be in [0, 1e4] diameters, got ", tank_headroom));
+const config::OptionTable<CouplingOptions>& CouplingOptions::options() {
+  using O = CouplingOptions;
+  static const config::OptionTable<O> table{
+      {
+          {"cells_per_diameter", &O::cells_per_diameter,
+           {"", Range::positive(),
+            "fluid cells per mean grain diameter, replacing scene.fluid.cells; auto: scene.fluid.cells as given"}},
+          {"dem_substeps", &O::dem_substeps,
+           {"", Range::closed(1, 1e6), "DEM steps per fluid step; auto: the fewest within the DEM's stable step"}},
+          config::choice("imposition", &O::imposition, impositions(),
+                         {"", {}, "how the covered faces take the grain's rigid velocity"}),
+          {"threshold", &O::threshold,
+           {"", Range::open_closed(0, 1), "imposition threshold: faces whose control volume is at least this solid move "
+                                          "with the grain (0.15: drag and torque within 3 % at 4 and 8 cells per d)"}},
+          {"subtract_shell_added_mass", &O::subtract_shell_added_mass,
+           {"", {}, "rigid inertia form: give back the potential added mass of the held shell beyond the grain's volume"}},
+          {"forcing_iterations", &O::forcing_iterations,
+           {"", Range::closed(1, 10), "imposition and projection passes per RK stage (2 or more: multi-direct forcing)"}},
+          config::choice("internal_inertia", &O::internal_inertia, internal_inertias(),
+                         {"", {}, "rho_f d/dt of the fluid momentum inside each grain"}),
+          {"grain_courant", &O::grain_courant,
+           {"cells", Range::open_closed(0, 1), "automatic fluid step: a grain surface moves at most this far per step"}},
+          {"response_fraction", &O::response_fraction,
+           {"", Range::open_closed(0, 1), "automatic fluid step: at most this fraction of a grain's Stokes response time"}},
+          {"grain_courant_limit", &O::grain_courant_limit,
+           {"cells", Range::positive(), "stop (exit 3) when a grain surface moves farther in one fluid step"}},
+          {"min_density_ratio", &O::min_density_ratio,
+           {"", Range::positive(), "grains with rho_s/rho_f below this (plus 1 with internal_inertia: off) are refused"}},
+          {"max_load_ratio", &O::max_load_ratio,
+           {"", Range::positive(), "stop (exit 3) when a grain's hydrodynamic force exceeds this many times its weight"}},
+          {"fluid_output_interval", &O::fluid_output_interval,
+           {"s", Range::positive(), "time between fluid snapshots of a wet run; auto: simulate.output_interval"}},
+          {"tank_length", &O::tank_length,
+           {"d", Range::closed(1, 1e4), "assembly without scene.fluid.box: tank length along x from the back wall"}},
+          {"tank_headroom", &O::tank_headroom,
+           {"d", Range::closed(0, 1e4), "assembly without scene.fluid.box: water above the top of the column"}},
+          config::section("solid_fraction", &O::solid_fraction, SolidFractionOptions::options(),
+                          "the grains' solid fraction in the fluid cells (sub-cubes, 8-corner rule)"),
+      },
+      {
+          {"grain_courant", [](const O& o) -> std::string {
+             if (o.grain_courant <= o.grain_courant_limit) return "";
+             return cat(o.grain_courant, " cells per step exceeds grain_courant_limit ", o.grain_courant_limit,
+                        ": every automatic step would stop the run");
+           }},
+      }};
+  return table;
 }
+
+void CouplingOptions::read(Section& root) {
+  Section s = root.section("coupling", "the resolved CFD-iDEM coupling of a wet run (grains in scene.fluid)");
+  options().read(s, *this);
+}
+
+void CouplingOptions::check() const { options().check(*this, "coupling"); }
 
 double mean_equivalent_diameter(const dem::System& system) {
   double sum = 0;
@@ -136,8 +97,9 @@ double mean_equivalent_diameter(const dem::System& system) {
 }
 
 void apply_cells_per_diameter(cfd::FluidOptions& fluid, const dem::System& system, double cells_per_diameter) {
-  if (!(cells_per_diameter > 0) || !std::isfinite(cells_per_diameter))
-    throw ConfigError(cat("coupling.cells_per_diameter must be > 0, got ", cells_per_diameter));
+  const config::Spec& spec = CouplingOptions::options().spec("cells_per_diameter");
+  if (!spec.range.contains(cells_per_diameter))
+    throw ConfigError(cat("coupling.cells_per_diameter: ", config::out_of_range(cells_per_diameter, spec)));
   const double d = mean_equivalent_diameter(system);
   if (!(d > 0))
     throw ConfigError("coupling.cells_per_diameter: the grains have no positive equivalent diameter to scale the grid by");

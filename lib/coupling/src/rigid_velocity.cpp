@@ -16,21 +16,20 @@
 
 namespace idem::coupling {
 
-const char* imposition_name(Imposition rule) {
-  switch (rule) {
-    case Imposition::kBlend: return "blend";
-    case Imposition::kThreshold: return "threshold";
-    case Imposition::kInterpolated: return "interpolated";
-  }
-  return "?";
+const config::Choices<Imposition>& impositions() {
+  static const config::Choices<Imposition> table{
+      {Imposition::kThreshold, "threshold", "faces at least `threshold` solid move with the grain"},
+      {Imposition::kInterpolated, "interpolated", "rigid inside, linear reconstruction from the surface outside"},
+      {Imposition::kBlend, "blend",
+       "every covered face by its solid fraction (grows the grain by up to h/2 over many steps)"},
+  };
+  return table;
 }
 
+const char* imposition_name(Imposition rule) { return impositions().name(rule).c_str(); }
+
 Imposition parse_imposition(const std::string& name, const std::string& where) {
-  const std::vector<std::string> names = {"blend", "threshold", "interpolated"};
-  if (name == names[0]) return Imposition::kBlend;
-  if (name == names[1]) return Imposition::kThreshold;
-  if (name == names[2]) return Imposition::kInterpolated;
-  throw ConfigError(cat(where, ": unknown imposition '", name, "' (valid: ", join(names), ")", did_you_mean(name, names)));
+  return impositions().parse(name, where);
 }
 
 Eigen::Vector3d face_position(const cfd::Grid& grid, int axis, const std::array<int, 3>& face) {

@@ -18,32 +18,44 @@
 
 namespace idem::coupling {
 
-const char* corner_rule_name(CornerRule rule) {
-  switch (rule) {
-    case CornerRule::kCornerCount: return "corner_count";
-    case CornerRule::kLevelSetWeighted: return "level_set_weighted";
-  }
-  return "?";
+const config::Choices<CornerRule>& corner_rules() {
+  static const config::Choices<CornerRule> table{
+      {CornerRule::kCornerCount, "corner_count", "the paper's inside corners / 8"},
+      {CornerRule::kLevelSetWeighted, "level_set_weighted", "Kempe & Froehlich"},
+  };
+  return table;
 }
+
+const char* corner_rule_name(CornerRule rule) { return corner_rules().name(rule).c_str(); }
 
 CornerRule parse_corner_rule(const std::string& name, const std::string& where) {
-  const std::vector<std::string> names = {"corner_count", "level_set_weighted"};
-  if (name == names[0]) return CornerRule::kCornerCount;
-  if (name == names[1]) return CornerRule::kLevelSetWeighted;
-  throw ConfigError(cat(where, ": unknown corner rule '", name, "' (valid: ", join(names), ")", did_you_mean(name, names)));
+  return corner_rules().parse(name, where);
 }
 
-void SolidFractionOptions::check() const {
-  if (subdivisions < 2 || subdivisions > 64 || subdivisions % 2 != 0)
-    throw ConfigError(cat("coupling: solid_fraction.subdivisions must be even and in [2, 64] (sub-cubes per cell edge; "
-                          "even so that each half cell, and so each MAC face's control volume, is made of whole "
-                          "sub-cubes), got ",
-                          subdivisions));
-  if (rule != CornerRule::kCornerCount && rule != CornerRule::kLevelSetWeighted)
-    throw ConfigError("coupling: solid_fraction.rule is not a known corner rule");
-  if (!(reuse_tolerance >= 0 && reuse_tolerance <= 0.5))
-    throw ConfigError(cat("coupling: solid_fraction.reuse_tolerance must be in [0, 0.5] cells, got ", reuse_tolerance));
+const config::OptionTable<SolidFractionOptions>& SolidFractionOptions::options() {
+  using config::Range;
+  using O = SolidFractionOptions;
+  static const config::OptionTable<O> table{
+      {
+          {"subdivisions", &O::subdivisions, {"", Range::closed(2, 64), "sub-cubes per cell edge (even)"}},
+          config::choice("rule", &O::rule, corner_rules()),
+          {"seed_from_nodes", &O::seed_from_nodes, {"", {}, "also start the flood fill from the surface nodes"}},
+          {"reuse_tolerance", &O::reuse_tolerance,
+           {"cells", Range::closed(0, 0.5), "a grain that moved less keeps its coverage (0: recompute every step)"}},
+          {"skip_uniform_cells", &O::skip_uniform_cells,
+           {"", {}, "take provably solid or empty cells as 1 or 0 without sub-cubes"}},
+      },
+      {
+          {"subdivisions", [](const O& o) -> std::string {
+             if (o.subdivisions % 2 == 0) return "";
+             return cat("must be even (each half cell, so each MAC face's control volume, is whole sub-cubes), got ",
+                        o.subdivisions);
+           }},
+      }};
+  return table;
 }
+
+void SolidFractionOptions::check() const { options().check(*this, "coupling.solid_fraction"); }
 
 namespace {
 

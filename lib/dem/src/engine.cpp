@@ -19,7 +19,42 @@ void System::assign_mass_properties() {
   }
 }
 
-Engine::Engine(System& system) : sys_(system) {}
+const config::Choices<ContactLaw>& contact_laws() {
+  static const config::Choices<ContactLaw> table{
+      {ContactLaw::kPerNode, "per_node", "the paper's k_n per node"},
+      {ContactLaw::kTraction, "traction", "stiffness per area x node area"},
+  };
+  return table;
+}
+
+const config::OptionTable<Material>& Material::options() {
+  using config::Range;
+  using M = Material;
+  static const config::OptionTable<M> table{
+      {
+          {"density", &M::density, {"kg/m^3", Range::positive(), "grain density"}},
+          {"friction", &M::friction, {"", Range::non_negative(), "Coulomb friction coefficient"}},
+          {"normal_stiffness", &M::normal_stiffness, {"N/m", Range::positive(), "k_n per contact node"}},
+          {"shear_stiffness", &M::shear_stiffness, {"N/m", Range::non_negative(), "k_s per contact node"}},
+          {"global_damping", &M::global_damping, {"1/s", Range::non_negative(), "global damping gamma"}},
+          config::choice("contact_law", &M::law, contact_laws(), {"", {}, "how a contact node's stiffness is set"}),
+          {"normal_stiffness_per_area", &M::normal_stiffness_per_area,
+           {"N/m^3", Range::non_negative(), "traction law: k_n per unit node area"}},
+          {"shear_stiffness_per_area", &M::shear_stiffness_per_area,
+           {"N/m^3", Range::non_negative(), "traction law: k_s per unit node area"}},
+      },
+      {
+          {"normal_stiffness_per_area", [](const M& m) -> std::string {
+             if (m.law != ContactLaw::kTraction || m.normal_stiffness_per_area > 0) return "";
+             return "the traction law needs a positive stiffness per area";
+           }},
+      }};
+  return table;
+}
+
+void Material::check() const { options().check(*this, "material"); }
+
+Engine::Engine(System& system) : sys_(system) { sys_.material.check(); }
 
 void Engine::set_domain(Domain* domain) {
   domain_ = domain;

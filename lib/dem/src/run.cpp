@@ -18,27 +18,43 @@ namespace idem::dem {
 
 using config::Range;
 
+const config::OptionTable<DemSettings>& DemSettings::options() {
+  using O = DemSettings;
+  static const config::OptionTable<O> table{
+      {
+          {"safety", &O::safety, {"", Range::open_closed(0, 1), "automatic time step as a fraction of the critical 2/omega"}},
+          {"expected_contact_nodes", &O::expected_contact_nodes,
+           {"", Range::at_least(1), "contact nodes per side assumed for the automatic time step"}},
+          {"force_time_step", &O::force_time_step, {"", {}, "accept a time_step beyond the stable limit"}},
+          {"checkpoint_interval", &O::checkpoint_interval,
+           {"min", Range::non_negative(), "wall-clock minutes between checkpoints; 0: none"}},
+          {"observable_interval", &O::observable_interval,
+           {"steps", Range::at_least(1), "steps between observable samples"}},
+          {"analytic_spheres", &O::analytic_spheres, {"", {}, "exact sphere-sphere contact for exact spheres (opt-in)"}},
+          {"energy_growth_tolerance", &O::energy_growth_tolerance,
+           {"", Range::positive(), "allowed growth of mechanical energy, fraction of the energy in play"}},
+          {"check_interval", &O::check_interval, {"steps", Range::at_least(1), "steps between energy checks"}},
+          {"rebalance_tolerance", &O::rebalance_tolerance,
+           {"", Range::non_negative(), "MPI runs: re-cut the blocks when a rank's work exceeds (1 + this) x the mean"}},
+          {"decomposition_axes", &O::decomposition_axes,
+           {"", {}, "MPI runs: the axes the bisection cuts across: xyz (blocks) or one of them (slabs), e.g. x"}},
+      },
+      {
+          {"decomposition_axes", [](const O& o) -> std::string {
+             if (!o.decomposition_axes.empty() && o.decomposition_axes.find_first_not_of("xyz") == std::string::npos)
+               return "";
+             return cat("expected letters among x, y, z (e.g. xyz, xz, x), got '", o.decomposition_axes, "'");
+           }},
+      }};
+  return table;
+}
+
 void DemSettings::read(config::Section& root) {
   config::Section s = root.section("simulate");
-  s.read("safety", safety, {"", Range::open_closed(0, 1), "automatic time step as a fraction of the critical 2/omega"});
-  s.read("expected_contact_nodes", expected_contact_nodes,
-         {"", Range::at_least(1), "contact nodes per side assumed for the automatic time step"});
-  s.read("force_time_step", force_time_step, {"", {}, "accept a time_step beyond the stable limit"});
-  s.read("checkpoint_interval", checkpoint_interval,
-         {"min", Range::non_negative(), "wall-clock minutes between checkpoints; 0: none"});
-  s.read("observable_interval", observable_interval, {"steps", Range::at_least(1), "steps between observable samples"});
-  s.read("analytic_spheres", analytic_spheres, {"", {}, "exact sphere-sphere contact for exact spheres (opt-in)"});
-  s.read("energy_growth_tolerance", energy_growth_tolerance,
-         {"", Range::positive(), "allowed growth of mechanical energy, fraction of the energy in play"});
-  s.read("check_interval", check_interval, {"steps", Range::at_least(1), "steps between energy checks"});
-  s.read("rebalance_tolerance", rebalance_tolerance,
-         {"", Range::non_negative(),
-          "MPI runs: re-cut the blocks when a rank's work exceeds (1 + this) x the mean"});
-  s.read("decomposition_axes", decomposition_axes,
-         {"", {}, "MPI runs: the axes the bisection cuts across: xyz (blocks) or one of them (slabs), e.g. x"});
-  if (decomposition_axes.empty() || decomposition_axes.find_first_not_of("xyz") != std::string::npos)
-    s.fail("decomposition_axes", cat("expected letters among x, y, z (e.g. xyz, xz, x), got '", decomposition_axes, "'"));
+  options().read(s, *this);
 }
+
+void DemSettings::check() const { options().check(*this, "simulate"); }
 
 namespace {
 std::string partner_name(int p) { return p >= 0 ? cat("grain ", p) : cat("wall ", -p - 1); }
@@ -46,6 +62,7 @@ std::string partner_name(int p) { return p >= 0 ? cat("grain ", p) : cat("wall "
 
 Runner::Runner(System& system, const TimeSettings& time, const DemSettings& settings)
     : sys_(system), time_(time), settings_(settings), engine_(system) {
+  settings_.check();
   engine_.contact_model().analytic_spheres = settings.analytic_spheres;
   if (settings.analytic_spheres) {
     // An analytic sphere is a sphere in its inertia too (0.4 m R², isotropic), so its rotation

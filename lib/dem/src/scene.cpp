@@ -1,7 +1,10 @@
 #include "idem/dem/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <optional>
 
 #include "idem/core/error.hpp"
 #include "idem/core/log.hpp"
@@ -12,103 +15,201 @@
 namespace idem::dem {
 
 using config::Range;
+using config::Section;
+
+namespace {
+
+// A material stiffness that may be "auto": a number in `spec`'s range, or, when the user gives
+// none or "auto", automatic(scene) (recorded as auto).
+config::Option<DemScene> stiffness(std::string key, double Material::*member, config::Spec spec,
+                                   std::function<double(const DemScene&)> automatic) {
+  return config::Option<DemScene>(
+      std::move(key), spec,
+      [member, spec, automatic](Section& s, const std::string& k, DemScene& o) {
+        std::optional<double> v;
+        s.read_auto(k, v, spec);
+        o.material.*member = v ? *v : automatic(o);
+      },
+      [member, spec, automatic](const DemScene& o, const std::string& path) {
+        const double v = o.material.*member;
+        if (v != automatic(o) && !spec.range.contains(v)) throw ConfigError(cat(path, ": ", config::out_of_range(v, spec)));
+      });
+}
+
+const config::Choices<std::string>& shape_types() {
+  static const config::Choices<std::string> table = config::names(
+      {{"sphere", "with radius"}, {"ellipsoid", "with semi_axes"}, {"box", "with half_extents"}, {"grain", "with file and id"}});
+  return table;
+}
+
+}  // namespace
+
+const config::OptionTable<ShapeSpec>& ShapeSpec::options() {
+  using S = ShapeSpec;
+  auto is = [](const char* type) { return [type](const S& s) { return s.type == type; }; };
+  static const config::OptionTable<S> table{{
+      config::choice("type", &S::type, shape_types()).required(),
+      config::Option<S>{"radius", &S::radius, {"m", Range::positive()}}.when(is("sphere")).required(),
+      config::Option<S>{"semi_axes", &S::semi_axes, {"m", Range::positive()}}.when(is("ellipsoid")).required(),
+      config::Option<S>{"half_extents", &S::half_extents, {"m", Range::positive()}}.when(is("box")).required(),
+      config::path("file", &S::file, {"", {}, "grains.h5 (grains.vdb beside it)"}).when(is("grain")).required(),
+      config::Option<S>{"id", &S::id, {"", Range::at_least(1), "grain id in the file"}}.when(is("grain")).required(),
+      config::Option<S>{"voxels_per_diameter", &S::voxels_per_diameter,
+                        {"", Range::closed(4, 400), "rasterisation resolution"}}
+          .when([](const S& s) { return s.type != "grain"; }),
+      {"node_spacing", &S::node_spacing, {"m", Range::non_negative(), "surface node spacing; 0: default"}},
+  }};
+  return table;
+}
+
+const config::OptionTable<GrainSpec>& GrainSpec::options() {
+  using G = GrainSpec;
+  static const config::OptionTable<G> table{
+      {
+          config::Option<G>{"shape", &G::shape}.required(),
+          config::Option<G>{"position", &G::position, {"m"}}.required(),
+          {"velocity", &G::velocity, {"m/s"}},
+          {"orientation", &G::orientation, {"", {}, "quaternion w, x, y, z; body to lab"}},
+          {"angular_velocity", &G::angular_velocity, {"rad/s"}},
+          {"fixed", &G::fixed, {"", {}, "held in place"}},
+      },
+      {
+          {"orientation", [](const G& g) -> std::string {
+             const auto& q = g.orientation;
+             if (std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) > 1e-12) return "";
+             return "is the zero quaternion; use [1, 0, 0, 0] for no rotation";
+           }},
+      }};
+  return table;
+}
+
+const config::OptionTable<WallSpec>& WallSpec::options() {
+  using W = WallSpec;
+  static const config::OptionTable<W> table{
+      {
+          {"name", &W::name},
+          config::Option<W>{"point", &W::point, {"m"}}.required(),
+          config::Option<W>{"normal", &W::normal, {"", {}, "towards the grains"}}.required(),
+          {"velocity", &W::velocity, {"m/s"}},
+      },
+      {
+          {"normal", [](const W& w) -> std::string {
+             const auto& n = w.normal;
+             return std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) > 1e-12 ? "" : "is the zero vector";
+           }},
+      }};
+  return table;
+}
+
+const config::OptionTable<DemScene>& DemScene::options() {
+  using D = DemScene;
+  const config::OptionTable<Material>& material = Material::options();
+  const config::OptionTable<levelset::ShapeOptions>& shape_options = levelset::ShapeOptions::options();
+  static const config::OptionTable<D> material_keys{{
+      {"density", &D::material, &Material::density, material.spec("density")},
+      {"friction", &D::material, &Material::friction, material.spec("friction")},
+      {"normal_stiffness", &D::material, &Material::normal_stiffness, material.spec("normal_stiffness")},
+      {"poisson_ratio", &D::poisson_ratio, {"", Range::closed(0, 0.5), "for the automatic shear stiffness k_n/(2(1+nu))"}},
+      stiffness("shear_stiffness", &Material::shear_stiffness,
+                {"N/m", Range::non_negative(), "k_s per contact node; auto: k_n/(2(1+nu))"},
+                [](const D& d) { return d.material.normal_stiffness / (2 * (1 + d.poisson_ratio)); }),
+      {"global_damping", &D::material, &Material::global_damping, material.spec("global_damping")},
+      config::choice("contact_law", &D::material, &Material::law, contact_laws(), material.spec("contact_law")),
+      // auto: from the shapes' mean diameter, in build().
+      stiffness("normal_stiffness_per_area", &Material::normal_stiffness_per_area,
+                {"N/m^3", Range::positive(), "traction law; auto: k_n over the area of a node at the default spacing"},
+                [](const D&) { return 0.0; }),
+      stiffness("shear_stiffness_per_area", &Material::shear_stiffness_per_area,
+                {"N/m^3", Range::non_negative(), "traction law; auto: normal_stiffness_per_area/(2(1+nu))"},
+                [](const D&) { return 0.0; }),
+  }};
+  static const config::OptionTable<D> level_sets{{
+      {"smoothing", &D::smoothing, shape_options.spec("smoothing").with_doc("Gaussian sigma of phi")},
+      {"node_spacing", &D::default_node_spacing,
+       shape_options.spec("node_spacing").with_doc("default node spacing, fraction of the diameter")},
+  }};
+  // The named shapes, and the lists of grains and walls, each entry read by its own table.
+  static const config::Option<D> shapes(
+      "shapes", {},
+      [](Section& scene, const std::string& key, D& d) {
+        Section sh = scene.section(key, "named shapes that grains refer to");
+        for (const auto& name : sh.user_keys()) {
+          Section s = sh.section(name);
+          ShapeSpec spec;
+          spec.name = name;
+          ShapeSpec::options().read(s, spec);
+          d.shapes.push_back(spec);
+        }
+      },
+      [](const D& d, const std::string& path) {
+        for (const auto& s : d.shapes) ShapeSpec::options().check(s, path + "." + s.name);
+      });
+  static const config::Option<D> grains(
+      "grains", {},
+      [](Section& scene, const std::string& key, D& d) {
+        const size_t n = scene.list_size(key);
+        for (size_t i = 0; i < n; ++i) {
+          Section g = scene.list_item(key, i);
+          GrainSpec spec;
+          GrainSpec::options().read(g, spec);
+          d.grains.push_back(spec);
+        }
+      },
+      [](const D& d, const std::string& path) {
+        for (size_t i = 0; i < d.grains.size(); ++i) GrainSpec::options().check(d.grains[i], cat(path, "[", i, "]"));
+      });
+  static const config::Option<D> walls(
+      "walls", {},
+      [](Section& scene, const std::string& key, D& d) {
+        const size_t n = scene.list_size(key);
+        for (size_t i = 0; i < n; ++i) {
+          Section w = scene.list_item(key, i);
+          WallSpec spec;
+          spec.name = cat("wall ", i);
+          WallSpec::options().read(w, spec);
+          d.walls.push_back(spec);
+        }
+      },
+      [](const D& d, const std::string& path) {
+        for (size_t i = 0; i < d.walls.size(); ++i) WallSpec::options().check(d.walls[i], cat(path, "[", i, "]"));
+      });
+  static const config::OptionTable<D> table{
+      {
+          {"gravity", &D::gravity, {"m/s^2", {}, "gravitational acceleration"}},
+          config::section("material", material_keys, "grain material and contact law (paper eqs. 6-12)"),
+          config::section("level_sets", level_sets, "how primitive shapes become level sets"),
+          shapes,
+          grains,
+          walls,
+      },
+      {
+          config::Rule<D>([](const D& d) -> config::Problem {
+            std::vector<std::string> names;
+            for (const auto& s : d.shapes) names.push_back(s.name);
+            for (size_t i = 0; i < d.grains.size(); ++i) {
+              const std::string& shape = d.grains[i].shape;
+              if (std::find(names.begin(), names.end(), shape) != names.end()) continue;
+              return {cat("grains[", i, "].shape"),
+                      cat("unknown shape '", shape, "'",
+                          names.empty() ? std::string("; the scene defines no shapes") : did_you_mean(shape, names),
+                          names.empty() ? "" : cat(" (shapes: ", join(names), ")"))};
+            }
+            return {};
+          }),
+      }};
+  return table;
+}
 
 void DemScene::read(config::Section& root) {
-  config::Section scene = root.section("scene", "what is simulated");
-  scene.read("gravity", gravity, {"m/s^2", {}, "gravitational acceleration"});
-  config::Section m = scene.section("material", "grain material and contact law (paper eqs. 6-12)");
-  m.read("density", material.density, {"kg/m^3", Range::positive(), "grain density"});
-  m.read("friction", material.friction, {"", Range::non_negative(), "Coulomb friction coefficient"});
-  m.read("normal_stiffness", material.normal_stiffness, {"N/m", Range::positive(), "k_n per contact node"});
-  m.read("poisson_ratio", poisson_ratio, {"", Range::closed(0, 0.5), "for the automatic shear stiffness k_n/(2(1+nu))"});
-  std::optional<double> ks;
-  if (m.has("shear_stiffness")) shear_given = true;
-  m.read_auto("shear_stiffness", ks, {"N/m", Range::non_negative(), "k_s per contact node; auto: k_n/(2(1+nu))"});
-  material.shear_stiffness = ks ? *ks : material.normal_stiffness / (2 * (1 + poisson_ratio));
-  m.read("global_damping", material.global_damping, {"1/s", Range::non_negative(), "global damping gamma"});
-  m.read_choice("contact_law", contact_law, {"per_node", "traction"},
-                {"", {}, "per_node: the paper's k_n per node; traction: stiffness per area x node area"});
-  std::optional<double> kna, ksa;
-  m.read_auto("normal_stiffness_per_area", kna,
-              {"N/m^3", Range::positive(), "traction law; auto: k_n over the area of a node at the default spacing"});
-  m.read_auto("shear_stiffness_per_area", ksa,
-              {"N/m^3", Range::non_negative(), "traction law; auto: normal_stiffness_per_area/(2(1+nu))"});
-  material.law = contact_law == "traction" ? ContactLaw::kTraction : ContactLaw::kPerNode;
-  if (kna) material.normal_stiffness_per_area = *kna;
-  if (ksa) material.shear_stiffness_per_area = *ksa;
-  traction_given = kna.has_value();
-  shear_given = ksa.has_value() || shear_given;
-
-  config::Section lsd = scene.section("level_sets", "how primitive shapes become level sets");
-  lsd.read("smoothing", smoothing, {"voxels", Range::non_negative(), "Gaussian sigma of phi"});
-  lsd.read("node_spacing", default_node_spacing, {"d", Range::open_closed(0, 1), "default node spacing, fraction of the diameter"});
-
-  config::Section sh = scene.section("shapes", "named shapes that grains refer to");
-  std::vector<std::string> names;
-  for (const auto& name : sh.user_keys()) {
-    config::Section s = sh.section(name);
-    ShapeSpec spec;
-    spec.name = name;
-    s.require("type");
-    s.read_choice("type", spec.type, {"sphere", "ellipsoid", "box", "grain"});
-    if (spec.type == "sphere") {
-      s.require("radius");
-      s.read("radius", spec.radius, {"m", Range::positive()});
-    } else if (spec.type == "ellipsoid") {
-      s.require("semi_axes");
-      s.read("semi_axes", spec.semi_axes, {"m", Range::positive()});
-    } else if (spec.type == "box") {
-      s.require("half_extents");
-      s.read("half_extents", spec.half_extents, {"m", Range::positive()});
-    } else {
-      s.require("file");
-      s.require("id");
-      s.read_path("file", spec.file, {"", {}, "grains.h5 (grains.vdb beside it)"});
-      s.read("id", spec.id, {"", Range::at_least(1), "grain id in the file"});
-    }
-    if (spec.type != "grain")
-      s.read("voxels_per_diameter", spec.voxels_per_diameter, {"", Range::closed(4, 400), "rasterisation resolution"});
-    s.read("node_spacing", spec.node_spacing, {"m", Range::non_negative(), "surface node spacing; 0: default"});
-    shapes.push_back(spec);
-    names.push_back(name);
-  }
-  const size_t ng = scene.list_size("grains");
-  for (size_t i = 0; i < ng; ++i) {
-    config::Section g = scene.list_item("grains", i);
-    GrainSpec spec;
-    g.require("shape");
-    g.require("position");
-    g.read("shape", spec.shape);
-    if (std::find(names.begin(), names.end(), spec.shape) == names.end())
-      g.fail("shape", cat("unknown shape '", spec.shape, "'",
-                          names.empty() ? std::string("; the scene defines no shapes") : did_you_mean(spec.shape, names),
-                          names.empty() ? "" : cat(" (shapes: ", join(names), ")")));
-    g.read("position", spec.position, {"m"});
-    g.read("velocity", spec.velocity, {"m/s"});
-    g.read("orientation", spec.orientation, {"", {}, "quaternion w, x, y, z; body to lab"});
-    g.read("angular_velocity", spec.angular_velocity, {"rad/s"});
-    g.read("fixed", spec.fixed, {"", {}, "held in place"});
-    const auto& q = spec.orientation;
-    if (!(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) > 1e-12))
-      g.fail("orientation", "is the zero quaternion; use [1, 0, 0, 0] for no rotation");
-    grains.push_back(spec);
-  }
-  const size_t nw = scene.list_size("walls");
-  for (size_t i = 0; i < nw; ++i) {
-    config::Section w = scene.list_item("walls", i);
-    WallSpec spec;
-    spec.name = cat("wall ", i);
-    w.require("point");
-    w.require("normal");
-    w.read("name", spec.name);
-    w.read("point", spec.point, {"m"});
-    w.read("normal", spec.normal, {"", {}, "towards the grains"});
-    w.read("velocity", spec.velocity, {"m/s"});
-    const auto& n = spec.normal;
-    if (!(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) > 1e-12)) w.fail("normal", "is the zero vector");
-    walls.push_back(spec);
-  }
+  Section scene = root.section("scene", "what is simulated");
+  options().read(scene, *this);
+  contact_law = contact_laws().name(material.law);
+  Section m = scene.section("material");
+  shear_given = m.has("shear_stiffness") || material.shear_stiffness_per_area > 0;
+  traction_given = material.normal_stiffness_per_area > 0;
 }
+
+void DemScene::check() const { options().check(*this, "scene"); }
 
 Shape to_dem_shape(const std::string& name, const levelset::GrainShape& g) {
   Shape s;
@@ -180,6 +281,7 @@ System system_from_assembly(const io::Assembly& a, const Eigen::Vector3d& gravit
 }
 
 System DemScene::build() const {
+  check();
   System sys;
   sys.gravity = vec(gravity);
   sys.material = material;

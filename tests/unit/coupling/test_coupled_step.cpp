@@ -327,7 +327,19 @@ TEST(CoupledStep, RefusesInconsistentInput) {
   EXPECT_EQ(message(fixed, scene.fluid(), {}), "(no error)");
   CouplingOptions bad;
   bad.grain_courant = 0;
-  EXPECT_NE(message(sys, scene.fluid(), bad).find("grain_courant"), std::string::npos);
+  EXPECT_EQ(message(sys, scene.fluid(), bad),
+            "config: coupling.grain_courant: value 0 is out of range; allowed: in (0, 1] cells");
+  // The rule across keys, in the words read() gives it (without the file and line).
+  CouplingOptions crossed;
+  crossed.grain_courant = 0.8;
+  crossed.grain_courant_limit = 0.5;
+  EXPECT_EQ(message(sys, scene.fluid(), crossed),
+            "config: coupling.grain_courant: 0.8 cells per step exceeds grain_courant_limit 0.5: every automatic "
+            "step would stop the run");
+  CouplingOptions odd;
+  odd.solid_fraction.subdivisions = 5;
+  EXPECT_NE(message(sys, scene.fluid(), odd).find("config: coupling.solid_fraction.subdivisions: must be even"),
+            std::string::npos);
 }
 
 // The self-checks of a step: a grain out of the box names the face it crossed, a grain moving

@@ -96,6 +96,34 @@ TEST(Run, ATimeStepBeyondTheStableLimitIsRefusedUnlessForced) {
   EXPECT_NO_THROW(dem::Runner(sys, t, s));
 }
 
+// Settings and a material set in code are refused in the words a bad YAML value gets.
+TEST(Run, SettingsAndMaterialSetInCodeAreChecked) {
+  auto message = [](auto make) -> std::string {
+    try {
+      make();
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  dem::System sys = falling_spheres();
+  dem::TimeSettings t;
+  dem::DemSettings s;
+  s.check_interval = 0;
+  EXPECT_EQ(message([&] { dem::Runner r(sys, t, s); }),
+            "simulate.check_interval: value 0 is out of range; allowed: >= 1 steps");
+  s = dem::DemSettings{};
+  s.decomposition_axes = "xw";
+  EXPECT_EQ(message([&] { dem::Runner r(sys, t, s); }),
+            "simulate.decomposition_axes: expected letters among x, y, z (e.g. xyz, xz, x), got 'xw'");
+  sys.material.friction = -0.1;
+  EXPECT_EQ(message([&] { dem::Engine e(sys); }), "material.friction: value -0.1 is out of range; allowed: >= 0");
+  sys.material.friction = 0.5;
+  sys.material.law = dem::ContactLaw::kTraction;
+  EXPECT_EQ(message([&] { dem::Engine e(sys); }),
+            "material.normal_stiffness_per_area: the traction law needs a positive stiffness per area");
+}
+
 TEST(Run, AnUnstableTimeStepStopsWithANumericalError) {
   // Forced to 20x the critical step, the contacts blow up: the self-checks must catch it (exit 3)
   // with a message naming a grain and the step, before anything is written.

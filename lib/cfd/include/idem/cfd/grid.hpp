@@ -27,7 +27,7 @@ enum class BoundaryType {
   kOutlet,    // pressure outlet: p = hydrostatic (p' = 0), zero normal gradient of velocity
 };
 
-const char* boundary_type_name(BoundaryType type);
+const char* boundary_type_name(BoundaryType type);  // its name in boundary_types() (options.hpp)
 
 struct BoundaryCondition {
   BoundaryType type = BoundaryType::kWall;

@@ -9,6 +9,7 @@
 
 #include "idem/cfd/grid.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 
 namespace idem::cfd {
 
@@ -50,17 +51,27 @@ struct FluidOptions {
   // has_box / has_cells say what was given, and the caller completes the grid, then check()s.
   bool read(config::Section& scene, bool grid_optional = false);
   bool has_box = true, has_cells = true;
-  // Consistency of the whole set (also for options built in code, as the tests do). Throws
-  // ConfigError with the reason: a periodic face whose opposite is not periodic, a closed box
-  // with a net inflow, a velocity on a face that is not a wall, too few cells, …
+  // The keys of scene.fluid, their ranges and names, and the consistency rule (options.hpp).
+  static const config::OptionTable<FluidOptions>& options();
+  // Every value in its range and the consistency of the whole set (also for options built in
+  // code, as the tests do). Throws ConfigError "scene.fluid.KEY: reason": a value out of range,
+  // a periodic face whose opposite is not periodic, a closed box with a net inflow, a velocity
+  // on a face that is not a wall, too few cells, …
   void check() const;
 
   double dynamic_viscosity() const { return density * kinematic_viscosity; }  // Pa·s
   bool periodic(int axis) const { return boundaries[face_index(axis, 0)].type == BoundaryType::kPeriodic; }
 };
 
-// The boundary type named `name` ("wall", "slip", "periodic", "outlet"); ConfigError listing
-// the valid names and the closest one otherwise. `where` prefixes the message.
+// The name tables of FluidOptions' text choices: viscous_scheme, pressure_solver, fft_planner.
+const config::Choices<std::string>& viscous_schemes();
+const config::Choices<std::string>& pressure_solvers();
+const config::Choices<std::string>& fft_planners();
+
+// The boundary types' one name table ("wall", "slip", "periodic", "outlet").
+const config::Choices<BoundaryType>& boundary_types();
+// The boundary type named `name`; ConfigError listing the valid names and the closest one
+// otherwise. `where` prefixes the message.
 BoundaryType parse_boundary_type(const std::string& name, const std::string& where);
 
 }  // namespace idem::cfd

@@ -63,7 +63,8 @@ class PoissonSolver {
   // True when L has a null space (constants) and φ is returned with zero mean.
   virtual bool singular() const = 0;
 
-  // "fft", "fft3" or "cg" (ConfigError otherwise). planner: "estimate" or "measure" (FFTW).
+  // kind: a name of pressure_solvers() (options.hpp; ConfigError otherwise); planner: one of
+  // fft_planners() (FFTW).
   static std::unique_ptr<PoissonSolver> create(const std::string& kind, const Grid& grid,
                                                const std::array<PoissonAxis, 3>& axes,
                                                const std::string& planner = "estimate",

@@ -111,6 +111,7 @@
 #include "idem/dem/run.hpp"
 #include "idem/dem/system.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 
 namespace idem::coupling {
 
@@ -183,11 +184,16 @@ struct CouplingOptions {
   double tank_length = 60;    // mean grain diameters
   double tank_headroom = 4;   // mean grain diameters
 
+  // The keys of the `coupling` section, their ranges and the rules between them (options.hpp).
+  static const config::OptionTable<CouplingOptions>& options();
   // Reads root.coupling (every key optional). ConfigError naming the key, file and line.
   void read(config::Section& root);
-  // ConfigError with the field and its allowed range unless every value is usable.
+  // ConfigError "coupling.KEY: ..." unless every value is usable, in the words a bad YAML value gets.
   void check() const;
 };
+
+// The one name table of CouplingOptions::InternalInertia ("rigid", "fluid", "off").
+const config::Choices<CouplingOptions::InternalInertia>& internal_inertias();
 
 // The mean over the grains of their shapes' equivalent diameters (m; 0 without grains);
 // ConfigError for a grain whose shape index is out of range.

@@ -58,6 +58,7 @@
 #include "idem/cfd/grid.hpp"
 #include "idem/coupling/solid_fraction.hpp"
 #include "idem/dem/system.hpp"
+#include "idem/io/options.hpp"
 
 namespace idem::cfd {
 class FluidSolver;
@@ -85,8 +86,10 @@ enum class Imposition {
   kInterpolated,  // sharp interface: rigid inside, linear reconstruction outside
                   // (interpolated_velocity.hpp; impose_rigid_velocity refuses it)
 };
-const char* imposition_name(Imposition rule);  // "blend", "threshold", "interpolated"
-// The rule named `name`; ConfigError listing the valid names (and the closest) otherwise.
+// The rules' one name table ("threshold", "interpolated", "blend"), for coupling.imposition.
+const config::Choices<Imposition>& impositions();
+const char* imposition_name(Imposition rule);  // its name in impositions()
+// The rule named `name`; ConfigError naming `where`, listing the valid names (and the closest) otherwise.
 Imposition parse_imposition(const std::string& name, const std::string& where);
 // Grain g's weight w_g at a face where its fraction is `fraction` and all grains' sum is `sum`
 // (kInterpolated: the grain's share of the face's control volume, as kBlend); kThreshold holds

@@ -64,6 +64,7 @@
 
 #include "idem/cfd/grid.hpp"
 #include "idem/dem/system.hpp"
+#include "idem/io/options.hpp"
 
 namespace idem::coupling {
 
@@ -72,10 +73,13 @@ enum class CornerRule {
   kCornerCount,       // the paper's: inside corners / 8
   kLevelSetWeighted,  // Kempe & Fröhlich 2012: Σ max(−φ, 0) / Σ |φ|
 };
-const char* corner_rule_name(CornerRule rule);  // "corner_count", "level_set_weighted"
-// The rule named `name`; ConfigError listing the valid names (and the closest) otherwise.
+// The rules' one name table ("corner_count", "level_set_weighted").
+const config::Choices<CornerRule>& corner_rules();
+const char* corner_rule_name(CornerRule rule);  // its name in corner_rules()
+// The rule named `name`; ConfigError naming `where`, listing the valid names (and the closest) otherwise.
 CornerRule parse_corner_rule(const std::string& name, const std::string& where);
 
+// coupling.solid_fraction (read by CouplingOptions, coupled_step.hpp).
 struct SolidFractionOptions {
   int subdivisions = 4;                  // sub-cubes per cell edge, n; even, 2 … 64
   CornerRule rule = CornerRule::kCornerCount;
@@ -88,7 +92,10 @@ struct SolidFractionOptions {
   // slowly creeping grain lags it by at most this much, small beside the sub-cube quadrature's
   // own error (~h/subdivisions). 0: recompute every grain every time.
   double reuse_tolerance = 0.01;
-  // ConfigError naming the field and its allowed range unless every value is usable.
+  // The keys (all but record_examined), their ranges and rules (options.hpp).
+  static const config::OptionTable<SolidFractionOptions>& options();
+  // ConfigError "coupling.solid_fraction.KEY: ..." unless every value is usable, in the words a
+  // bad YAML value gets.
   void check() const;
 };
 

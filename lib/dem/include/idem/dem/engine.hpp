@@ -43,6 +43,7 @@ class Domain;
 
 class Engine {
  public:
+  // ConfigError when the system's material is out of range (Material::check).
   explicit Engine(System& system);
 
   // Decomposes the work over MPI ranks (null: the whole system here). Call before the first

@@ -30,6 +30,7 @@
 
 #include "idem/dem/engine.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 #include "idem/io/h5.hpp"
 #include "idem/io/h5md.hpp"
 
@@ -48,7 +49,11 @@ struct DemSettings {
   double rebalance_tolerance = 0.1;   // decomposed runs: re-cut the blocks beyond this imbalance
   std::string decomposition_axes = "xyz";  // decomposed runs: the axes the blocks are cut across
 
+  // Its keys of `simulate`, their ranges and rules (options.hpp).
+  static const config::OptionTable<DemSettings>& options();
   void read(config::Section& root);
+  // ConfigError "simulate.KEY: ..." unless every value is usable (the Runner checks its settings).
+  void check() const;
 };
 
 // The time keys (end_time, time_step, output_interval) of the `simulate` section.
@@ -93,7 +98,8 @@ struct Recording {
 
 class Runner {
  public:
-  // `system` is the initial state; `name` names grains in messages (e.g. "M01").
+  // `system` is the initial state; `name` names grains in messages (e.g. "M01"). ConfigError for
+  // settings out of range (DemSettings::check).
   Runner(System& system, const TimeSettings& time, const DemSettings& settings);
 
   // The time step in use and the critical one (s).

@@ -30,6 +30,7 @@
 #include "idem/levelset/grain_shape.hpp"
 #include "idem/io/assembly_file.hpp"
 #include "idem/io/config.hpp"
+#include "idem/io/options.hpp"
 
 namespace idem::dem {
 
@@ -43,6 +44,9 @@ struct ShapeSpec {
   long id = 0;                       // grain id in the file (grain)
   double voxels_per_diameter = 20;   // primitive rasterisation resolution
   double node_spacing = 0;           // m; 0: the default fraction of the diameter
+
+  // The keys of one scene.shapes entry (those of its type), options.hpp.
+  static const config::OptionTable<ShapeSpec>& options();
 };
 
 struct GrainSpec {
@@ -52,6 +56,9 @@ struct GrainSpec {
   std::array<double, 4> orientation{1, 0, 0, 0};    // w, x, y, z
   std::array<double, 3> angular_velocity{0, 0, 0};  // rad/s, lab
   bool fixed = false;
+
+  // The keys of one scene.grains item, options.hpp.
+  static const config::OptionTable<GrainSpec>& options();
 };
 
 struct WallSpec {
@@ -59,6 +66,9 @@ struct WallSpec {
   std::array<double, 3> point{0, 0, 0};     // m
   std::array<double, 3> normal{0, 0, 1};    // towards the grains
   std::array<double, 3> velocity{0, 0, 0};  // m/s
+
+  // The keys of one scene.walls item, options.hpp.
+  static const config::OptionTable<WallSpec>& options();
 };
 
 // The system of an assembly file (assemble-column): its shapes, grains, walls and material,
@@ -86,14 +96,18 @@ struct DemScene {
   std::vector<GrainSpec> grains;
   std::vector<WallSpec> walls;
 
+  // The DEM keys of `scene` and the rules between them (options.hpp).
+  static const config::OptionTable<DemScene>& options();
   // Reads the DEM keys of `scene` (the fluid is read by lib/cfd). ConfigError on a bad scene:
   // an unknown shape type or shape name (with the closest), a zero normal or orientation,
   // missing required keys.
   void read(config::Section& root);
+  // ConfigError "scene.KEY: ..." for what read() would refuse (a scene built in code).
+  void check() const;
   bool has_grains() const { return !grains.empty(); }
 
-  // Makes the level sets and nodes and places the grains. IoError / SchemaError (exit 2) when a
-  // grains.h5 is missing or wrong.
+  // Makes the level sets and nodes and places the grains (after check()). IoError / SchemaError
+  // (exit 2) when a grains.h5 is missing or wrong.
   System build() const;
 };
 

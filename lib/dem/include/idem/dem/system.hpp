@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "idem/dem/shape.hpp"
+#include "idem/io/options.hpp"
 
 namespace idem::dem {
 
@@ -18,6 +19,9 @@ enum class ContactLaw {
               // so the contact stiffness converges as the nodes are refined
 };
 
+// The laws' one name table ("per_node", "traction"), for scene.material.contact_law.
+const config::Choices<ContactLaw>& contact_laws();
+
 struct Material {
   double density = 2500;            // kg/m³, ρ_s
   double friction = 0.5;            // μ, Coulomb coefficient (eq. 12)
@@ -27,6 +31,11 @@ struct Material {
   ContactLaw law = ContactLaw::kPerNode;
   double normal_stiffness_per_area = 0;  // N/m³, traction law
   double shear_stiffness_per_area = 0;   // N/m³, traction law
+
+  // Every field with its unit and range, named as the keys of scene.material (options.hpp).
+  static const config::OptionTable<Material>& options();
+  // ConfigError "material.FIELD: ..." unless every value is usable (the Engine checks it).
+  void check() const;
 };
 
 // A plane; the grains live on the side its normal points to.
