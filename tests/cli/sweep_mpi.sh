@@ -101,5 +101,5 @@ expect_err "assemblies/M05.h5 does not exist" "the missing assembly is named"
 [ ! -e missing/results ] && pass "no analyze after a failure" || fail "analyze ran after a failure"
 run "$BIN/sweep" --assemblies assemblies --conditions '[damp]' -o bad
 expect_rc 1 "unknown condition"
-expect_err "unknown condition 'damp'" "the bad condition is named"
+expect_err "sweep.conditions (--conditions [damp]): 'damp' is not one of: dry, wet" "the bad condition is named"
 finish

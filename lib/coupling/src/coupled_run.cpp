@@ -256,10 +256,7 @@ WetRunSummary CoupledRun::run(const std::string& output, const h5::FileInfo& inf
   p.set_attr("spacing", std::vector<double>{grid.spacing(0), grid.spacing(1), grid.spacing(2)});
   p.set_attr("cells_per_diameter", d / grid.spacing(0));
   p.set_attr("imposition", imposition_name(settings_.coupling.imposition));
-  p.set_attr("internal_inertia",
-             settings_.coupling.internal_inertia == CouplingOptions::InternalInertia::kRigid   ? "rigid"
-             : settings_.coupling.internal_inertia == CouplingOptions::InternalInertia::kFluid ? "fluid"
-                                                                                                : "off");
+  p.set_attr("internal_inertia", internal_inertias().name(settings_.coupling.internal_inertia));
   p.set_attr("fluid_steps", sum.fluid_steps);
   p.set_attr("mean_dem_substeps", sum.mean_substeps);
   p.set_attr("fluid_output_interval", field_interval_);

@@ -148,20 +148,44 @@ Range Range::open_closed(double lo, double hi) {
   return r;
 }
 
+Range Range::values(std::vector<double> allowed) {
+  Range r;
+  r.interval_ = false;
+  r.values_ = std::move(allowed);
+  return r;
+}
+Range Range::or_value(double v) const {
+  Range r = *this;
+  r.values_.push_back(v);
+  return r;
+}
+
 bool Range::contains(double v) const {
   if (std::isnan(v)) return false;
+  if (std::find(values_.begin(), values_.end(), v) != values_.end()) return true;
+  if (!interval_) return false;
   if (has_lo_ && (lo_open_ ? !(v > lo_) : !(v >= lo_))) return false;
   if (has_hi_ && (hi_open_ ? !(v < hi_) : !(v <= hi_))) return false;
   return true;
 }
 
 std::string Range::describe() const {
+  if (unbounded()) return "any";
+  std::vector<std::string> parts;
+  for (double v : values_) parts.push_back(format_number(v));
   if (has_lo_ && has_hi_)
-    return cat("in ", lo_open_ ? "(" : "[", format_number(lo_), ", ", format_number(hi_),
-               hi_open_ ? ")" : "]");
-  if (has_lo_) return cat(lo_open_ ? "> " : ">= ", format_number(lo_));
-  if (has_hi_) return cat(hi_open_ ? "< " : "<= ", format_number(hi_));
-  return "any";
+    parts.push_back(cat("in ", lo_open_ ? "(" : "[", format_number(lo_), ", ", format_number(hi_),
+                        hi_open_ ? ")" : "]"));
+  else if (has_lo_)
+    parts.push_back(cat(lo_open_ ? "> " : ">= ", format_number(lo_)));
+  else if (has_hi_)
+    parts.push_back(cat(hi_open_ ? "< " : "<= ", format_number(hi_)));
+  return join(parts, " or ");
+}
+
+std::string out_of_range(double value, const Spec& spec) {
+  return cat("value ", format_number(value), " is out of range; allowed: ", spec.range.describe(),
+             spec.unit.empty() ? "" : " " + spec.unit);
 }
 
 // --------------------------------------------------------------------------------- Document
@@ -378,83 +402,96 @@ void Document::check_unused() const {
 }
 
 namespace {
-void emit(YAML::Emitter& out, const ResolvedNode& n);
 
-void emit_value(YAML::Emitter& out, const ResolvedNode& n) {
+// The resolved tree is written line by line: YAML::Emitter attaches a comment to the end of the
+// line before it, so a section's comment would follow the previous key's value. Here a section's
+// comment is a line of its own above the section, at its indentation, and a value's comment
+// follows the value. Scalars and flow lists still go through the emitter, which quotes what YAML
+// needs.
+std::string inline_yaml(const YAML::Node& value) {
+  YAML::Node v = YAML::Clone(value);
+  if (v.IsSequence()) v.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Emitter e;
+  e << v;
+  std::string text = e.c_str();
+  if (text.find('\n') != std::string::npos && v.IsScalar()) {
+    YAML::Emitter q;
+    q << YAML::DoubleQuoted << v.Scalar();
+    text = q.c_str();
+  }
+  return text;
+}
+
+std::string key_yaml(const std::string& key) {
+  YAML::Emitter e;
+  e << key;
+  return e.c_str();
+}
+
+void write_map(std::vector<std::string>& lines, const ResolvedNode& n, int indent, bool comments);
+
+// `n` as the value after "KEY:" (or after "- "): the rest of the line and any lines below.
+void write_value(std::vector<std::string>& lines, std::string head, const ResolvedNode& n, int indent,
+                 bool comments) {
   switch (n.kind) {
-    case ResolvedNode::Kind::kValue: {
-      YAML::Node v = YAML::Clone(n.value);
-      if (v.IsSequence()) v.SetStyle(YAML::EmitterStyle::Flow);
-      out << v;
-      break;
-    }
-    case ResolvedNode::Kind::kMap:
-    case ResolvedNode::Kind::kList:
-      emit(out, n);
-      break;
+    case ResolvedNode::Kind::kValue:
+      lines.push_back(cat(head, " ", inline_yaml(n.value),
+                          comments && !n.comment.empty() ? "  # " + n.comment : std::string()));
+      return;
     case ResolvedNode::Kind::kEmpty:
-      out << YAML::Null;
-      break;
+      lines.push_back(head + " ~");
+      return;
+    case ResolvedNode::Kind::kMap:
+      if (n.children.empty()) {
+        lines.push_back(head + " {}");
+        return;
+      }
+      lines.push_back(head);
+      write_map(lines, n, indent + 2, comments);
+      return;
+    case ResolvedNode::Kind::kList:
+      if (n.items.empty()) {
+        lines.push_back(head + " []");
+        return;
+      }
+      lines.push_back(head);
+      for (const auto& item : n.items) {
+        const std::string dash = std::string(indent + 2, ' ') + "-";
+        if (item->kind != ResolvedNode::Kind::kMap || item->children.empty()) {
+          write_value(lines, dash, *item, indent + 2, comments);
+          continue;
+        }
+        // A map item: its first key on the dash's line ("- shape: ball"), the rest below it;
+        // comment lines that would come first go above the dash.
+        std::vector<std::string> body;
+        write_map(body, *item, indent + 4, comments);
+        size_t first = 0;
+        while (first < body.size() && body[first].find_first_not_of(' ') != std::string::npos &&
+               body[first][body[first].find_first_not_of(' ')] == '#')
+          ++first;
+        for (size_t i = 0; i < body.size(); ++i)
+          lines.push_back(i == first ? dash + " " + body[i].substr(indent + 4) : body[i]);
+      }
+      return;
   }
 }
 
-void emit(YAML::Emitter& out, const ResolvedNode& n) {
-  if (n.kind == ResolvedNode::Kind::kMap) {
-    if (n.children.empty()) {
-      out << YAML::Flow << YAML::BeginMap << YAML::EndMap;
-      return;
-    }
-    out << YAML::BeginMap;
-    for (const auto& [key, child] : n.children) {
-      const bool nested = child->kind == ResolvedNode::Kind::kMap || child->kind == ResolvedNode::Kind::kList;
-      if (nested && !child->comment.empty()) out << YAML::Comment(child->comment);
-      out << YAML::Key << key << YAML::Value;
-      emit_value(out, *child);
-      if (!nested && !child->comment.empty()) out << YAML::Comment(child->comment);
-    }
-    out << YAML::EndMap;
-  } else if (n.kind == ResolvedNode::Kind::kList) {
-    if (n.items.empty()) {
-      out << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
-      return;
-    }
-    out << YAML::BeginSeq;
-    for (const auto& item : n.items) emit_value(out, *item);
-    out << YAML::EndSeq;
-  } else {
-    emit_value(out, n);
+void write_map(std::vector<std::string>& lines, const ResolvedNode& n, int indent, bool comments) {
+  const std::string pad(indent, ' ');
+  for (const auto& [key, child] : n.children) {
+    const bool section = child->kind == ResolvedNode::Kind::kMap || child->kind == ResolvedNode::Kind::kList;
+    if (comments && section && !child->comment.empty()) lines.push_back(pad + "# " + child->comment);
+    write_value(lines, pad + key_yaml(key) + ":", *child, indent, comments);
   }
 }
 
-void strip_comments(ResolvedNode& n) {
-  n.comment.clear();
-  for (auto& c : n.children) strip_comments(*c.second);
-  for (auto& i : n.items) strip_comments(*i);
-}
 }  // namespace
 
 std::string Document::resolved_yaml(bool with_comments) const {
-  YAML::Emitter out;
-  out.SetIndent(2);
-  out.SetDoublePrecision(17);
-  if (!with_comments) {
-    // Emit from a comment-free copy of the tree.
-    std::function<std::unique_ptr<ResolvedNode>(const ResolvedNode&)> copy =
-        [&](const ResolvedNode& n) {
-          auto c = std::make_unique<ResolvedNode>();
-          c->kind = n.kind;
-          c->value = n.value;
-          for (auto& ch : n.children) c->children.emplace_back(ch.first, copy(*ch.second));
-          for (auto& it : n.items) c->items.push_back(copy(*it));
-          return c;
-        };
-    auto plain = copy(*resolved_);
-    strip_comments(*plain);
-    emit(out, *plain);
-  } else {
-    emit(out, *resolved_);
-  }
-  return std::string(out.c_str()) + "\n";
+  if (resolved_->children.empty()) return "{}\n";
+  std::vector<std::string> lines;
+  write_map(lines, *resolved_, 0, with_comments);
+  return join(lines, "\n") + "\n";
 }
 
 // ---------------------------------------------------------------------------------- Section
@@ -536,10 +573,7 @@ void Section::require(const std::string& key) const {
 }
 
 void Section::check_range(const std::string& key, double v, const Spec& spec) const {
-  if (!spec.range.contains(v)) {
-    fail(key, cat("value ", format_number(v), " is out of range; allowed: ", spec.range.describe(),
-                  spec.unit.empty() ? "" : " " + spec.unit));
-  }
+  if (!spec.range.contains(v)) fail(key, out_of_range(v, spec));
 }
 
 double Section::parse_number(const std::string& key, const YAML::Node& node, const Spec& spec,
@@ -702,14 +736,27 @@ void Section::read_auto(const std::string& key, std::optional<double>& value, co
   resolved_->child(key)->comment = spec_comment(spec, "or auto");
 }
 
+void Section::read_auto(const std::string& key, std::optional<int>& value, const Spec& spec) {
+  std::optional<double> v;
+  if (value) v = *value;
+  read_auto(key, v, spec);
+  if (!v) {
+    value.reset();
+    return;
+  }
+  if (std::floor(*v) != *v || std::fabs(*v) > std::numeric_limits<int>::max())
+    fail(key, cat("expected 'auto' or a whole number, got ", format_number(*v)));
+  value = static_cast<int>(*v);
+}
+
 void Section::read_path(const std::string& key, std::string& value, const Spec& spec) {
   declare(key);
   YAML::Node n;
   if (lookup(key, n)) {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(key, cat("expected a file path, got ", node_kind(n)));
-    fs::path p = n.Scalar();
+    if (!n.IsScalar()) fail(key, cat("expected a file path, got ", node_kind(n)));
+    fs::path p = n.Scalar();  // "" (as --print-config writes an unset path): none
     const Origin o = origin(key);
-    if (p.is_relative() && o.from_file) p = fs::path(o.source).parent_path() / p;
+    if (!p.empty() && p.is_relative() && o.from_file) p = fs::path(o.source).parent_path() / p;
     value = p.lexically_normal().string();
   }
   record(key, YAML::Node(value), spec);

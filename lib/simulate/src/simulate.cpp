@@ -96,7 +96,7 @@ void SimulateOptions::read(Section& root, const std::vector<std::string>& inputs
     refuse_section(root, "coupling", cat("the coupling of grains to a fluid: ", what, " has no grains to couple"));
     for (const char* key : {"material", "shapes", "walls", "level_sets"})
       refuse_section(sc, key, cat("a setting of the grains: ", what, " has none, so it would not act"));
-    sc.read("gravity", scene.gravity, {"m/s^2", {}, "gravitational acceleration"});
+    sc.read("gravity", scene.gravity, dem::DemScene::options().spec("gravity"));
   } else {
     dem.read(root);
     if (assembly) {
@@ -127,7 +127,6 @@ void SimulateOptions::read(Section& root, const std::vector<std::string>& inputs
     fluid.gravity = scene.gravity;
   }
   if (kind == RunKind::kAny || kind == RunKind::kWet) coupling.read(root);
-  if (kind == RunKind::kFluid || (kind == RunKind::kWet && fluid.has_box && fluid.has_cells)) fluid.check();
 }
 
 namespace {
