@@ -68,7 +68,7 @@ double output_frames(double end_time, double interval) {
   return whole + 1 + (end_time - whole * interval > 1e-9 * interval ? 1 : 0);
 }
 
-double wet_output_bytes(std::size_t grains, std::size_t cells, double end_time, double output_interval,
+double run_output_bytes(std::size_t grains, std::size_t cells, double end_time, double output_interval,
                         double fluid_interval) {
   const double grain_frames = output_frames(end_time, output_interval);
   const double fluid_frames = output_frames(end_time, fluid_interval);

@@ -169,8 +169,6 @@ void check_output_size(double bytes, const SimulateOptions& o, const std::string
                           ") or raise simulate.max_output_size"));
 }
 
-double grain_frame_bytes(std::size_t grains) { return static_cast<double>(grains) * (3 + 4 + 3 + 3) * sizeof(double); }
-
 std::string frames_of(const RunTime& t, double interval) {
   return cat(coupling::output_frames(t.end_time, interval), " frames");
 }
@@ -190,7 +188,7 @@ void run_wet(dem::System& system, const SimulateOptions& o, io::Context& ctx, co
   std::optional<dem::Domain> domain = make_domain(system, o, ctx);
   coupling::CoupledRun run(system, s, domain ? &*domain : nullptr);
   const std::size_t cells = run.coupling().fluid_options().grid.cell_count();
-  check_output_size(coupling::wet_output_bytes(system.grains.size(), cells, o.time.end_time, o.time.output_interval,
+  check_output_size(coupling::run_output_bytes(system.grains.size(), cells, o.time.end_time, o.time.output_interval,
                                                run.fluid_output_interval()),
                     o,
                     cat(system.grains.size(), " grains in ", frames_of(o.time, o.time.output_interval), "; ", cells,
@@ -214,7 +212,9 @@ void run_dry(dem::System& system, const SimulateOptions& o, io::Context& ctx, co
   log::info("dry iDEM: ", system.grains.size(), " grains (", system.shapes.size(), " shapes, ", nodes, " nodes), ",
             system.walls.size(), " walls; time step ", runner.time_step(), " s (critical ", runner.critical_step(),
             " s), ", o.time.end_time, " s simulated");
-  check_output_size(coupling::output_frames(o.time.end_time, o.time.output_interval) * grain_frame_bytes(system.grains.size()), o,
+  check_output_size(coupling::run_output_bytes(system.grains.size(), 0, o.time.end_time, o.time.output_interval,
+                                               o.time.output_interval),
+                    o,
                     cat(system.grains.size(), " grains in ", frames_of(o.time, o.time.output_interval)));
   // Under mpirun with several ranks the grains are decomposed into blocks (dem/domain.hpp).
   std::optional<dem::Domain> domain = make_domain(system, o, ctx);
@@ -298,9 +298,8 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
   if (o.kind == RunKind::kFluid) {
     if (!ctx.args().get("restart").empty())
       throw UsageError("--restart: a fluid run (no grains) keeps no checkpoints to restart from");
-    const double frames = coupling::output_frames(o.time.end_time, o.time.output_interval);
     const std::size_t cells = o.fluid.grid.cell_count();
-    check_output_size(frames * static_cast<double>(cells) * (3 + 1 + 1) * sizeof(double), o,
+    check_output_size(coupling::run_output_bytes(0, cells, o.time.end_time, o.time.output_interval, o.time.output_interval), o,
                       cat(cells, " fluid cells in ", frames_of(o.time, o.time.output_interval)));
     // Under several ranks the fluid splits into z-slabs (cfd/solver.hpp).
     cfd::run_fluid(o.fluid, o.time, ctx.output(), ctx.file_info(schema::kRun.name, schema::kRun.version),

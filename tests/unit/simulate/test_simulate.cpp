@@ -131,8 +131,8 @@ TEST(Simulate, ASettingTheRunWouldIgnoreIsRefusedWithTheReason) {
 TEST(Simulate, WetOutputSizeCountsBothSeriesOfFrames) {
   // 100 grains over 11 frames at 13 doubles, 1000 cells over 3 frames at 5 doubles; an end time
   // off the frame grid adds the final frame.
-  EXPECT_DOUBLE_EQ(coupling::wet_output_bytes(100, 1000, 1.0, 0.1, 0.5), 11.0 * 100 * 13 * 8 + 3.0 * 1000 * 5 * 8);
-  EXPECT_DOUBLE_EQ(coupling::wet_output_bytes(100, 1000, 1.05, 0.1, 0.5), 12.0 * 100 * 13 * 8 + 4.0 * 1000 * 5 * 8);
+  EXPECT_DOUBLE_EQ(coupling::run_output_bytes(100, 1000, 1.0, 0.1, 0.5), 11.0 * 100 * 13 * 8 + 3.0 * 1000 * 5 * 8);
+  EXPECT_DOUBLE_EQ(coupling::run_output_bytes(100, 1000, 1.05, 0.1, 0.5), 12.0 * 100 * 13 * 8 + 4.0 * 1000 * 5 * 8);
 }
 
 // The tool's loop is the coupled run's: simulate on a wet scene, and CoupledRun stepped here on

@@ -99,12 +99,12 @@ struct WetCheckpoints {
 // state when it falls off it.
 double output_frames(double end_time, double interval);
 
-// The size of a wet run's file (bytes, uncompressed and before HDF5's own overhead: an upper
+// The size of a run's file (bytes, uncompressed and before HDF5's own overhead: an upper
 // bound on the data, since the fields are stored compressed): the grain frames every
 // output_interval (position, orientation, velocity, angular velocity in double precision) and
 // the fluid frames every fluid_interval (velocity, pressure, void fraction per cell), each
-// series counted by output_frames.
-double wet_output_bytes(std::size_t grains, std::size_t cells, double end_time, double output_interval,
+// series counted by output_frames. A dry run has no cells, a fluid run no grains.
+double run_output_bytes(std::size_t grains, std::size_t cells, double end_time, double output_interval,
                         double fluid_interval);
 
 class CoupledRun final : public dem::CheckpointPart {
