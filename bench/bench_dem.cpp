@@ -12,16 +12,17 @@
 //       released at t = 0 and stays released. Shear histories are not carried (nor can the
 //       peers take them), so every solver starts from the same positions and velocities alone.
 //   bench_dem throughput ASSEMBLY --steps N [--threads "1 2"] [--repeat R] [--label M01]
-//                        [--analytic-spheres] [--time-step DT]
+//                        [--analytic-spheres] [--time-step DT] [--node-skin F]
 //       N steps of simulate's run loop (dem::Runner: contacts, integration, self-checks; no
 //       frames written) from the assembly's state, for each thread count, R times each. One
 //       CSV row per run:
 //         solver,case,grains,nodes_per_grain,threads,steps,time_step_s,wall_s,grain_steps_per_s,
 //         node_checks_per_step,node_checks_per_s,contact_pairs_mean,contact_nodes_mean,repeat
 //       wall_s is Runner::run's loop alone (loading the assembly excluded). solver is `idem`, or
-//       `idem_analytic` with --analytic-spheres (exact sphere-sphere and sphere-wall
-//       contact, DemSettings::analytic_spheres). node checks: nodes interpolated in a partner's level set (and wall nodes
-//       below the plane), RunSummary::node_checks.
+//       `idem_analytic` with --analytic-spheres (exact sphere-sphere and sphere-wall contact,
+//       DemSettings::analytic_spheres). --node-skin sets Engine::node_skin (the forces do not
+//       change). node checks: nodes interpolated in a partner's level set (and wall nodes below
+//       the plane), RunSummary::node_checks.
 //   bench_dem export-yade ASSEMBLY DIR
 //       the state for bench/yade_column.py: DIR/meta.txt (key value), DIR/shapes.txt (one line per
 //       shape: index nx ny nz ox oy oz h nodes volume), DIR/shape_<k>.f64 (φ, float64, x
@@ -143,6 +144,7 @@ int cmd_throughput(const Args& a) {
       s.force_time_step = a.has("time-step");
       s.observable_interval = 10;
       dem::Runner r(sys, t, s);
+      if (a.has("node-skin")) r.engine().node_skin = a.num("node-skin", 0);
       const dem::RunSummary sum = r.run("", "");
       const auto& rec = r.recording();
       double pairs = 0, nodes = 0;

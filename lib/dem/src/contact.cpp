@@ -75,6 +75,7 @@ Eigen::Vector3d single_spring(const Material& m, const Eigen::Vector3d& n, doubl
 void nodes_in_level_set(const System& sys, int ia, int ib, std::uint32_t flag, double dt, HistoryCursor& cursor,
                         PairResult& r, Eigen::Vector3d& fa, Eigen::Vector3d& ta, Eigen::Vector3d& fb,
                         Eigen::Vector3d& tb, const std::vector<int>* list) {
+  if (list && list->empty()) return;
   const Grain& A = sys.grains[ia];
   const Grain& B = sys.grains[ib];
   const Shape& sa = sys.shapes[A.shape];
@@ -89,63 +90,71 @@ void nodes_in_level_set(const System& sys, int ia, int ib, std::uint32_t flag, d
   const double rb = sb.bounding_radius();
   const levelset::Grid& grid = sb.phi;
   const Eigen::Vector3d lo = grid.lower(), hi = grid.upper();
-  const Eigen::Matrix3d Mt = M.transpose();  // B's body frame to A's
-  const Eigen::Vector3d centre_a = -(Mt * t);  // B's centre of mass in A's frame
-  const Eigen::Vector3d box_centre = Mt * (0.5 * (lo + hi)) + centre_a;
-  const Eigen::Vector3d box_half = Mt.cwiseAbs() * (0.5 * (hi - lo));
-  const Eigen::Vector3d query_lo = (box_centre - box_half).cwiseMax(centre_a - Eigen::Vector3d::Constant(rb));
-  const Eigen::Vector3d query_hi = (box_centre + box_half).cwiseMin(centre_a + Eigen::Vector3d::Constant(rb));
-  // Pass 1: the nodes that may be inside B, their cells located and prefetched.
+  // Pass 1 locates the cells of the nodes that may be inside B and prefetches them; pass 2
+  // interpolates. They alternate in batches that stay in L1, nodes in increasing order.
   struct Candidate {
     int node;
     levelset::Grid::Cell cell;
   };
-  static thread_local std::vector<Candidate> candidates;
-  candidates.clear();
+  constexpr int kBatch = 64;
+  Candidate batch[kBatch];
+  int count = 0;
+  auto interpolate_batch = [&] {
+    for (int c = 0; c < count; ++c) {
+      const Candidate& cand = batch[c];
+      const int i = cand.node;
+      Eigen::Vector3d grad;
+      double phi;
+      if (!grid.interpolate(cand.cell, phi, grad)) continue;
+      const Eigen::Vector3d p = A.position + Ra * sa.nodes[i];
+      const double gn = grad.norm();
+      if (!(gn > 0)) continue;
+      const Eigen::Vector3d n = B.rotation * (grad / gn);  // B's outward normal, lab
+      const Stiffness k = node_stiffness(m, sa, i);
+      const Eigen::Vector3d f_n = -k.kn * phi * n;         // pushes A out of B
+      const Eigen::Vector3d arm_a = p - A.position, arm_b = p - B.position;
+      const Eigen::Vector3d v_rel =
+          A.velocity + A.angular_velocity.cross(arm_a) - B.velocity - B.angular_velocity.cross(arm_b);
+      const std::uint32_t key = static_cast<std::uint32_t>(i) | flag;
+      const Eigen::Vector3d f_s = shear_force(cursor.find(key), n, v_rel, k.ks, dt, m.friction, f_n.norm());
+      r.history.entries.push_back({key, {f_s.x(), f_s.y(),
+                                         f_s.z()}});
+      const Eigen::Vector3d f = f_n + f_s;
+      fa += f;
+      ta += arm_a.cross(f);
+      fb -= f;
+      tb -= arm_b.cross(f);
+      ++r.contact_nodes;
+      r.elastic_energy += 0.5 * k.kn * phi * phi + (k.ks > 0 ? 0.5 * f_s.squaredNorm() / k.ks : 0.0);
+      if (phi < r.min_phi) {
+        r.min_phi = phi;
+        r.min_phi_grain = ia;
+      }
+    }
+    count = 0;
+  };
   auto consider = [&](int i) {
     const Eigen::Vector3d pb = M * sa.nodes[i] + t;
     if (pb.squaredNorm() > rb * rb) return;
     if ((pb.array() < lo.array()).any() || (pb.array() > hi.array()).any()) return;
     ++r.node_checks;
     const levelset::Grid::Cell cell = grid.locate_and_prefetch(pb);
-    if (cell.offset >= 0) candidates.push_back({i, cell});
+    if (cell.offset < 0) return;
+    batch[count++] = {i, cell};
+    if (count == kBatch) interpolate_batch();
   };
   if (list) {
     for (int i : *list) consider(i);
   } else {
+    const Eigen::Matrix3d Mt = M.transpose();  // B's body frame to A's
+    const Eigen::Vector3d centre_a = -(Mt * t);  // B's centre of mass in A's frame
+    const Eigen::Vector3d box_centre = Mt * (0.5 * (lo + hi)) + centre_a;
+    const Eigen::Vector3d box_half = Mt.cwiseAbs() * (0.5 * (hi - lo));
+    const Eigen::Vector3d query_lo = (box_centre - box_half).cwiseMax(centre_a - Eigen::Vector3d::Constant(rb));
+    const Eigen::Vector3d query_hi = (box_centre + box_half).cwiseMin(centre_a + Eigen::Vector3d::Constant(rb));
     sa.for_nodes_in_box(query_lo, query_hi, centre_a, rb, consider);
   }
-  // Pass 2: interpolate, and the contact forces of the nodes inside.
-  for (const Candidate& cand : candidates) {
-    const int i = cand.node;
-    Eigen::Vector3d grad;
-    double phi;
-    if (!grid.interpolate(cand.cell, phi, grad)) continue;
-    const Eigen::Vector3d p = A.position + Ra * sa.nodes[i];
-    const double gn = grad.norm();
-    if (!(gn > 0)) continue;
-    const Eigen::Vector3d n = B.rotation * (grad / gn);  // B's outward normal, lab
-    const Stiffness k = node_stiffness(m, sa, i);
-    const Eigen::Vector3d f_n = -k.kn * phi * n;         // pushes A out of B
-    const Eigen::Vector3d arm_a = p - A.position, arm_b = p - B.position;
-    const Eigen::Vector3d v_rel =
-        A.velocity + A.angular_velocity.cross(arm_a) - B.velocity - B.angular_velocity.cross(arm_b);
-    const std::uint32_t key = static_cast<std::uint32_t>(i) | flag;
-    const Eigen::Vector3d f_s = shear_force(cursor.find(key), n, v_rel, k.ks, dt, m.friction, f_n.norm());
-    r.history.entries.push_back({key, {f_s.x(), f_s.y(),
-                                       f_s.z()}});
-    const Eigen::Vector3d f = f_n + f_s;
-    fa += f;
-    ta += arm_a.cross(f);
-    fb -= f;
-    tb -= arm_b.cross(f);
-    ++r.contact_nodes;
-    r.elastic_energy += 0.5 * k.kn * phi * phi + (k.ks > 0 ? 0.5 * f_s.squaredNorm() / k.ks : 0.0);
-    if (phi < r.min_phi) {
-      r.min_phi = phi;
-      r.min_phi_grain = ia;
-    }
-  }
+  interpolate_batch();
 }
 
 }  // namespace
@@ -206,6 +215,7 @@ PairResult ContactModel::evaluate(const System& sys, const Pair& pair, double dt
                                   const PairNodes* nodes) const {
   PairResult r;
   r.history.key = pair.key();
+  if (previous) r.history.entries.reserve(previous->entries.size() + 4);
   HistoryCursor cursor(previous);
   const Grain& A = sys.grains[pair.a];
   const Shape& sa = sys.shapes[A.shape];

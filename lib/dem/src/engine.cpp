@@ -70,8 +70,8 @@ void Engine::build_candidates() {
   const int n = static_cast<int>(sys_.grains.size());
   double rmax = 0;
   for (const auto& g : sys_.grains) rmax = std::max(rmax, sys_.shapes[g.shape].bounding_radius());
-  skin_ = 0.2 * rmax;
-  node_skin_ = 0.025 * rmax;
+  skin_ = grain_skin * rmax;
+  node_skin_ = node_skin * rmax;
   // Decomposed: migration and the ghosts within reach of a candidate pair (centres closer
   // than two bounding radii and the skin) before the lists are made.
   if (domain_) {

@@ -42,40 +42,18 @@ void Grid::build_mask() {
       }
 }
 
-Eigen::Vector3d Grid::upper() const {
-  return origin_ + h_ * Eigen::Vector3d(dims_[0] - 1, dims_[1] - 1, dims_[2] - 1);
-}
-
 bool Grid::contains(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d u = upper();
   return (p.array() >= origin_.array()).all() && (p.array() <= u.array()).all();
 }
 
-namespace {
-// Cell index and fraction along one axis, clamped into [0, n-2] x [0, 1].
-inline void locate(double g, int n, int& i, double& t) {
-  const double hi = n - 1;
-  if (g <= 0) {
-    i = 0;
-    t = 0;
-  } else if (g >= hi) {
-    i = n - 2;
-    t = 1;
-  } else {
-    i = static_cast<int>(g);
-    if (i > n - 2) i = n - 2;
-    t = g - i;
-  }
-}
-}  // namespace
-
 bool Grid::inside_query(const Eigen::Vector3d& p, double& phi, Eigen::Vector3d& grad) const {
   const Eigen::Vector3d g = (p - origin_) * inv_h_;
   int i, j, k;
   double tx, ty, tz;
-  locate(g.x(), dims_[0], i, tx);
-  locate(g.y(), dims_[1], j, ty);
-  locate(g.z(), dims_[2], k, tz);
+  locate_axis(g.x(), dims_[0], i, tx);
+  locate_axis(g.y(), dims_[1], j, ty);
+  locate_axis(g.z(), dims_[2], k, tz);
   if (!cell_may_be_inside(i, j, k)) return false;
   const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
   const float* c = &values_[k * sz + j * sy + i];
@@ -93,58 +71,13 @@ bool Grid::inside_query(const Eigen::Vector3d& p, double& phi, Eigen::Vector3d& 
   return true;
 }
 
-Grid::Cell Grid::locate_and_prefetch(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d g = (p - origin_) * inv_h_;
-  int i, j, k;
-  double tx, ty, tz;
-  locate(g.x(), dims_[0], i, tx);
-  locate(g.y(), dims_[1], j, ty);
-  locate(g.z(), dims_[2], k, tz);
-  Cell c;
-  if (!cell_may_be_inside(i, j, k)) return c;
-  const size_t sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
-  c.offset = static_cast<long>(k * sz + j * sy + i);
-  c.t[0] = tx;
-  c.t[1] = ty;
-  c.t[2] = tz;
-  const float* v = &values_[c.offset];
-  __builtin_prefetch(v);
-  __builtin_prefetch(v + sy);
-  __builtin_prefetch(v + sz);
-  __builtin_prefetch(v + sz + sy);
-  return c;
-}
-
-bool Grid::interpolate(const Cell& cell, double& phi, Eigen::Vector3d& grad) const {
-  const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
-  const float* c = &values_[cell.offset];
-  const double tx = cell.t[0], ty = cell.t[1], tz = cell.t[2];
-  const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
-  const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
-  const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);
-  const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
-  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
-  phi = c0 + tz * (c1 - c0);
-  if (phi >= 0) return false;
-  const double dx0 = (c100 - c000) + ty * ((c110 - c010) - (c100 - c000));
-  const double dx1 = (c101 - c001) + ty * ((c111 - c011) - (c101 - c001));
-  const double dy0 = c10 - c00, dy1 = c11 - c01;
-  grad = Eigen::Vector3d(dx0 + tz * (dx1 - dx0), dy0 + tz * (dy1 - dy0), c1 - c0) * inv_h_;
-  return true;
-}
-
-double Grid::value(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d unused;
-  return value_and_gradient(p, unused);
-}
-
 double Grid::value_and_gradient(const Eigen::Vector3d& p, Eigen::Vector3d& grad) const {
   const Eigen::Vector3d g = (p - origin_) * inv_h_;
   int i, j, k;
   double tx, ty, tz;
-  locate(g.x(), dims_[0], i, tx);
-  locate(g.y(), dims_[1], j, ty);
-  locate(g.z(), dims_[2], k, tz);
+  locate_axis(g.x(), dims_[0], i, tx);
+  locate_axis(g.y(), dims_[1], j, ty);
+  locate_axis(g.z(), dims_[2], k, tz);
   const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
   const float* c = &values_[k * sz + j * sy + i];
   const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];

@@ -71,6 +71,14 @@ class Engine {
   double wall_power() const { return wall_power_; }
 
   ContactModel& contact_model() { return model_; }
+
+  // The skins of the Verlet lists as fractions of the largest bounding radius: `grain_skin` S
+  // for the grain pairs, `node_skin` s for the node lists. Any positive values give the same
+  // forces bit for bit (the lists are exact supersets, evaluated in node order); they trade the
+  // cost of remaking lists against the nodes checked per step. Set before the first step.
+  double grain_skin = 0.2;
+  double node_skin = 0.005;
+
   std::int64_t step_count = 0;
   double time = 0;  // s
 
