@@ -61,10 +61,12 @@ class Grid {
 
   // inside_query in two halves, so that a caller can prefetch many cells before interpolating
   // any (the fine grid is larger than the caches; its loads are the cost of a contact check).
-  // A cell located for point p: offset of its first node, fractions along x, y, z.
+  // A cell located for point p: offset of its first node, fractions along x, y, z. Trivial (no
+  // initialisers), so that a caller's array of them costs nothing to declare; only
+  // locate_and_prefetch makes them.
   struct Cell {
-    long offset = -1;  // -1: rejected by the coarse map (φ > 0 there)
-    double t[3] = {0, 0, 0};
+    long offset;  // -1: rejected by the coarse map (φ > 0 there; t is then unset)
+    double t[3];
   };
   Cell locate_and_prefetch(const Eigen::Vector3d& p) const;
   // φ (and its gradient when φ < 0) in a located cell; true when φ < 0.
@@ -114,6 +116,7 @@ inline Grid::Cell Grid::locate_and_prefetch(const Eigen::Vector3d& p) const {
   locate_axis(g.y(), dims_[1], j, ty);
   locate_axis(g.z(), dims_[2], k, tz);
   Cell c;
+  c.offset = -1;
   if (!cell_may_be_inside(i, j, k)) return c;
   const size_t sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
   c.offset = static_cast<long>(k * sz + j * sy + i);
