@@ -173,7 +173,20 @@ bench-real:
 	bash $(ROOT)/bench/edt_build_vs_scipy.sh $(BIN) $(OUT)/bench
 	bash $(ROOT)/bench/segment_quality.sh $(BIN) $(OUT)/bench
 
-bench: bench-cfd bench-edt bench-stages bench-dem bench-coupling bench-wet bench-mpi bench-real
+# Issue 19's speed goals: whole collapses timed beside their results (bench/collapse_speed.sh:
+# collapse_speed.csv; BINS="before=DIR after=DIR" runs two builds interleaved), and the DEM step's
+# convergence against the seed-to-seed noise (bench/dem_step_convergence.sh: long, resumable;
+# dem_step_convergence.csv and _summary.csv).
+.PHONY: bench-speed bench-dem-step
+bench-speed: $(OUT)/assemblies/$(WET_MORPH).h5
+	@mkdir -p $(OUT)/bench
+	BIN=$(BIN) ASSEMBLIES=$< THREADS=$(if $(filter 0,$(THREADS)),2,$(THREADS)) END_TIME=$(END_TIME) CONFIG=$(CONFIG) \
+	  WET_CONFIG=$(WET_CONFIG) $(if $(BINS),BINS="$(BINS)") bash $(ROOT)/bench/collapse_speed.sh $(OUT)/bench
+bench-dem-step: $(OUT)/grains.h5
+	@mkdir -p $(OUT)/bench
+	BIN=$(BIN) GRAINS=$< END_TIME=$(END_TIME) CONFIG=$(CONFIG) bash $(ROOT)/bench/dem_step_convergence.sh $(OUT)/bench
+
+bench: bench-cfd bench-edt bench-stages bench-dem bench-coupling bench-wet bench-mpi bench-real bench-speed bench-dem-step
 	@echo "bench: CSV files in $(OUT)/bench"
 
 clean:

@@ -39,7 +39,7 @@ namespace idem::dem {
 
 // The DEM's keys of the `simulate` section.
 struct DemSettings {
-  double safety = 0.25;               // automatic Δt as a fraction of the critical 2/ω
+  double safety = 0.5;                // automatic Δt as a fraction of the critical 2/ω (timestep.hpp)
   double expected_contact_nodes = 4;  // contact nodes per side assumed by the automatic Δt
   bool force_time_step = false;       // accept a time_step beyond the stable limit
   double checkpoint_interval = 0;     // minutes of wall time between checkpoints; 0: none
