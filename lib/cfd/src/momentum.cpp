@@ -6,46 +6,57 @@ namespace idem::cfd::detail {
 
 namespace {
 
-// Advective flux difference and Laplacian along a tangential axis A of component C.
-template <int C, int A>
-inline void cross_terms(const MomentumKernel& K, std::ptrdiff_t m, const double* uc, double& adv, double& lap) {
-  const double* ua = K.u[A];
-  const std::ptrdiff_t sa = K.s[A], sc = K.s[C];
+// Advective flux difference and Laplacian along a tangential axis A of component C at face m.
+// uc, ua: components C and A; sa, sc: the strides of A along A and of C along C.
+template <int A>
+inline void cross_terms(const double* __restrict uc, const double* __restrict ua, std::ptrdiff_t sa,
+                        std::ptrdiff_t sc, double ih, double ih2, std::ptrdiff_t m, double& adv, double& lap) {
   // Edge fluxes (u_C interpolated along A) × (u_A interpolated along C), at the edges above and
   // below the face along A.
   const double fp = (uc[m] + uc[m + sa]) * (ua[m + sa - sc] + ua[m + sa]);
   const double fm = (uc[m - sa] + uc[m]) * (ua[m - sc] + ua[m]);
-  adv += 0.25 * (fp - fm) * K.ih[A];
-  lap += (uc[m + sa] - 2.0 * uc[m] + uc[m - sa]) * K.ih2[A];
+  adv += 0.25 * (fp - fm) * ih;
+  lap += (uc[m + sa] - 2.0 * uc[m] + uc[m - sa]) * ih2;
 }
 
 // One row of faces of component C along x (momentum.hpp). A0..A2: which axes are active. The
-// first stage (zeta = 0) and the later ones share the code.
+// first stage (zeta = 0) and the later ones share the code. The kernel's scalars and pointers are
+// copied to locals and the pointers marked as not aliasing (next and rprev are fields of their
+// own, never one of the velocity components), so that the loop keeps them in registers and
+// vectorises; every value is the same expression, evaluated in the same order, as per face.
 template <int C, bool A0, bool A1, bool A2, bool IMPLICIT>
 void row(const MomentumKernel& K, std::ptrdiff_t m0, int count) {
   constexpr bool act[3] = {A0, A1, A2};
-  const double* uc = K.u[C];
-  double* next = K.next;
-  double* rprev = K.rprev;
+  const double* __restrict uc = K.u[C];
+  const double* __restrict u0 = K.u[0];
+  const double* __restrict u1 = K.u[1];
+  const double* __restrict u2 = K.u[2];
+  double* __restrict next = K.next;
+  double* __restrict rprev = K.rprev;
+  const std::ptrdiff_t s0 = K.s[0], s1 = K.s[1], s2 = K.s[2], sc = K.s[C];
+  const double ihx = K.ih[0], ihy = K.ih[1], ihz = K.ih[2], ihc = K.ih[C];
+  const double ih2x = K.ih2[0], ih2y = K.ih2[1], ih2z = K.ih2[2], ih2c = K.ih2[C];
+  const double nu = K.nu, accel = K.accel, dt = K.dt, gamma = K.gamma, zeta = K.zeta;
+  const double alpha_dt = K.alpha * K.dt;
+#pragma GCC ivdep
   for (int q = 0; q < count; ++q) {
     const std::ptrdiff_t m = m0 + q;
     double adv = 0.0, lap = 0.0;
     if constexpr (act[C]) {
-      const std::ptrdiff_t s = K.s[C];
-      const double ur = 0.5 * (uc[m] + uc[m + s]), ul = 0.5 * (uc[m - s] + uc[m]);
-      adv += (ur * ur - ul * ul) * K.ih[C];
-      lap += (uc[m + s] - 2.0 * uc[m] + uc[m - s]) * K.ih2[C];
+      const double ur = 0.5 * (uc[m] + uc[m + sc]), ul = 0.5 * (uc[m - sc] + uc[m]);
+      adv += (ur * ur - ul * ul) * ihc;
+      lap += (uc[m + sc] - 2.0 * uc[m] + uc[m - sc]) * ih2c;
     }
-    if constexpr (C != 0 && act[0]) cross_terms<C, 0>(K, m, uc, adv, lap);
-    if constexpr (C != 1 && act[1]) cross_terms<C, 1>(K, m, uc, adv, lap);
-    if constexpr (C != 2 && act[2]) cross_terms<C, 2>(K, m, uc, adv, lap);
+    if constexpr (C != 0 && act[0]) cross_terms<0>(uc, u0, s0, sc, ihx, ih2x, m, adv, lap);
+    if constexpr (C != 1 && act[1]) cross_terms<1>(uc, u1, s1, sc, ihy, ih2y, m, adv, lap);
+    if constexpr (C != 2 && act[2]) cross_terms<2>(uc, u2, s2, sc, ihz, ih2z, m, adv, lap);
     if constexpr (IMPLICIT) {
       const double n = -adv;
-      next[m] = K.dt * (K.gamma * n + K.zeta * rprev[m]) + K.alpha * K.dt * (K.nu * lap + K.accel);
+      next[m] = dt * (gamma * n + zeta * rprev[m]) + alpha_dt * (nu * lap + accel);
       rprev[m] = n;
     } else {
-      const double r = -adv + K.nu * lap + K.accel;
-      next[m] = uc[m] + K.dt * (K.gamma * r + K.zeta * rprev[m]);
+      const double r = -adv + nu * lap + accel;
+      next[m] = uc[m] + dt * (gamma * r + zeta * rprev[m]);
       rprev[m] = r;
     }
   }

@@ -12,7 +12,9 @@
 //
 // and FluidSolver::solve_viscous then solves (I − ½ α_s Δt ν Δ) δ = next (Crank–Nicolson).
 // The kernel reads the faces one step away along every active axis (the ghosts filled before the
-// stage) and writes only `next` and `rprev` at the row's own faces.
+// stage) and writes only `next` and `rprev` at the row's own faces; `next` and `rprev` must be
+// arrays of their own, overlapping neither each other nor any velocity component (the row loop is
+// compiled on that assumption, so that it vectorises).
 #pragma once
 
 #include <cstddef>
