@@ -169,24 +169,18 @@ void PlaneTransforms::dct2_x() {
     });
     fftw_execute(r2hc_);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      const double* c = cos_.data();
+      const double* sn = sin_.data();
+      const int half = (n + 1) / 2;  // k < half: 2k < n
       for (std::size_t l = r.begin(); l != r.end(); ++l) {
         const double* hc = work_ + l * n;  // halfcomplex: Re V_k at k, Im V_k at n − k
         double* y = buf_ + l * n;
         y[0] = 2.0 * hc[0];
-        for (int k = 1; k < n; ++k) {
-          double re, im;
-          if (2 * k < n) {
-            re = hc[k];
-            im = hc[n - k];
-          } else if (2 * k == n) {
-            re = hc[k];
-            im = 0.0;
-          } else {  // V_k = conj(V_{n−k})
-            re = hc[n - k];
-            im = -hc[k];
-          }
-          y[k] = 2.0 * (cos_[k] * re + sin_[k] * im);
-        }
+#pragma GCC ivdep
+        for (int k = 1; k < half; ++k) y[k] = 2.0 * (c[k] * hc[k] + sn[k] * hc[n - k]);
+        if (n % 2 == 0) y[n / 2] = 2.0 * (c[n / 2] * hc[n / 2] + sn[n / 2] * 0.0);
+#pragma GCC ivdep
+        for (int k = n / 2 + 1; k < n; ++k) y[k] = 2.0 * (c[k] * hc[n - k] + sn[k] * -hc[k]);  // V_k = conj(V_{n−k})
       }
     });
   }
@@ -196,14 +190,23 @@ void PlaneTransforms::dct3_x() {
     const int n = nx_;
     const std::size_t lines = n_ / n;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      const double* c = cos_.data();
+      const double* sn = sin_.data();
+      const int half = (n + 1) / 2;  // k < half: 2k < n
       for (std::size_t l = r.begin(); l != r.end(); ++l) {
         const double* y = buf_ + l * n;
         double* hc = work_ + l * n;
         hc[0] = 0.5 * y[0];
-        for (int k = 1; 2 * k <= n; ++k) {
+#pragma GCC ivdep
+        for (int k = 1; k < half; ++k) {
           const double zr = 0.5 * y[k], zi = -0.5 * y[n - k];
-          hc[k] = cos_[k] * zr - sin_[k] * zi;
-          if (2 * k < n) hc[n - k] = sin_[k] * zr + cos_[k] * zi;
+          hc[k] = c[k] * zr - sn[k] * zi;
+          hc[n - k] = sn[k] * zr + c[k] * zi;
+        }
+        if (n % 2 == 0) {
+          const int k = n / 2;
+          const double zr = 0.5 * y[k], zi = -0.5 * y[n - k];
+          hc[k] = c[k] * zr - sn[k] * zi;
         }
       }
     });

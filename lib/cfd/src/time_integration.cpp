@@ -85,6 +85,7 @@ void FluidSolver::predict(int stage, double dt) {
       tbb::parallel_for(lo[2], hi[2], [&](int k) {
         for (int j = lo[1]; j < hi[1]; ++j) {
           const std::ptrdiff_t m0 = u.index(lo[0], j, k);
+#pragma GCC ivdep
           for (int i = 0; i < count; ++i) next[m0 + i] += cur[m0 + i];
         }
       });
