@@ -77,31 +77,27 @@ void FluidSolver::predict(int stage, double dt) {
     tbb::parallel_for(lo[2], hi[2], [&](int k) {
       for (int j = lo[1]; j < hi[1]; ++j) row(K, u.index(lo[0], j, k), count);
     });
-    if (implicit_) {
-      solve_viscous(c, 0.5 * K.alpha * dt * options_.kinematic_viscosity);
-      // u* = u + δ
-      double* next = u_next_[c].data();
-      const double* cur = u.data();
-      tbb::parallel_for(lo[2], hi[2], [&](int k) {
-        for (int j = lo[1]; j < hi[1]; ++j) {
-          const std::ptrdiff_t m0 = u.index(lo[0], j, k);
-#pragma GCC ivdep
-          for (int i = 0; i < count; ++i) next[m0 + i] += cur[m0 + i];
-        }
-      });
-    }
+    if (implicit_) solve_viscous(c, 0.5 * K.alpha * dt * options_.kinematic_viscosity);
   }
   for (int c = 0; c < 3; ++c)
     if (!zero_component_[c]) u_[c].swap(u_next_[c]);
   umax_valid_ = false;
 }
 
+// Solves for δ in u_next_[c] and ends with u_next_[c] = u* = u + δ: on the last axis solved,
+// when its lines run neighbours along x (solve_lines), each value is added as its back
+// substitution ends; otherwise in a pass of its own.
 void FluidSolver::solve_viscous(int c, double beta) {
   Field& d = u_next_[c];
+  const Field& u = u_[c];
   std::array<int, 3> lo{0, 0, 0}, hi = n_;
   if (!periodic_[c]) lo[c] = 1;
   const std::array<int, 3> whole_lo = lo, whole_hi = hi;  // the lines along z start at whole_lo[2]
   clip(lo, hi);
+  int last = -1;
+  for (int a = 0; a < 3; ++a)
+    if (active_[a] && !line_rows_[c][a].empty()) last = a;
+  bool added = false;
   for (int a = 0; a < 3; ++a) {
     if (!active_[a] || line_rows_[c][a].empty()) continue;
     const detail::LineFactors f = detail::factor_line(line_rows_[c][a], periodic_[a], beta);
@@ -127,15 +123,30 @@ void FluidSolver::solve_viscous(int c, double beta) {
     } else {
       const int width = hi[0] - lo[0];
       const int b = 3 - a;  // the other non-x axis: lines along a at every (x, b)
+      const bool add = a == last;
       tbb::parallel_for(lo[b], hi[b], [&](int q) {
         std::array<int, 3> idx{lo[0], 0, 0};
         idx[a] = lo[a];
         idx[b] = q;
-        detail::solve_lines(f, d.data() + d.index(idx[0], idx[1], idx[2]), s, width);
+        const std::ptrdiff_t m = d.index(idx[0], idx[1], idx[2]);
+        detail::solve_lines(f, d.data() + m, s, width, add ? u.data() + m : nullptr);
       });
+      added = add;
       if (a == 2) times_.z_lines += z_timer.seconds();
     }
   }
+  if (added) return;
+  // u* = u + δ
+  double* next = d.data();
+  const double* cur = u.data();
+  const int count = hi[0] - lo[0];
+  tbb::parallel_for(lo[2], hi[2], [&](int k) {
+    for (int j = lo[1]; j < hi[1]; ++j) {
+      const std::ptrdiff_t m0 = u.index(lo[0], j, k);
+#pragma GCC ivdep
+      for (int i = 0; i < count; ++i) next[m0 + i] += cur[m0 + i];
+    }
+  });
 }
 
 double FluidSolver::courant_number(double dt) const {
