@@ -24,6 +24,24 @@ namespace idem::cfd {
 
 using detail::serial_box;
 
+namespace {
+
+// One row of ∇·u*/τ: out[i] = (ux[i + sx] − ux[i]) w_x + (uy[i + sy] − uy[i]) w_y + (uz[i + sz] − uz[i]) w_z.
+// The arrays are distinct (restrict), so that the loop vectorises without run-time overlap checks.
+void divergence_row(double* __restrict out, const double* __restrict ux, const double* __restrict uy,
+                    const double* __restrict uz, std::ptrdiff_t sx, std::ptrdiff_t sy, std::ptrdiff_t sz, double wx,
+                    double wy, double wz, int nx) {
+  for (int i = 0; i < nx; ++i)
+    out[i] = (ux[i + sx] - ux[i]) * wx + (uy[i + sy] - uy[i]) * wy + (uz[i + sz] - uz[i]) * wz;
+}
+
+// One row of u = u* − τ ∇φ along the component's axis: row[i] −= f (p[i] − p[i − s]).
+void gradient_row(double* __restrict row, const double* __restrict p, std::ptrdiff_t s, double f, int count) {
+  for (int i = 0; i < count; ++i) row[i] -= f * (p[i] - p[i - s]);
+}
+
+}  // namespace
+
 void FluidSolver::project_with(double tau) {
   umax_valid_ = false;
   const int nx = n_[0], ny = n_[1];
@@ -39,9 +57,7 @@ void FluidSolver::project_with(double tau) {
     for (int j = 0; j < ny; ++j) {
       const std::ptrdiff_t m0 = p_.index(0, j, k);
       double* out = b + (static_cast<std::size_t>(k - kb_) * ny + j) * nx;
-      const double *ux = uc[0] + m0, *uy = uc[1] + m0, *uz = uc[2] + m0;
-      for (int i = 0; i < nx; ++i)
-        out[i] = (ux[i + sc[0]] - ux[i]) * w[0] + (uy[i + sc[1]] - uy[i]) * w[1] + (uz[i + sc[2]] - uz[i]) * w[2];
+      divergence_row(out, uc[0] + m0, uc[1] + m0, uc[2] + m0, sc[0], sc[1], sc[2], w[0], w[1], w[2], nx);
     }
   });
   poisson_solve();
@@ -69,9 +85,7 @@ void FluidSolver::project_with(double tau) {
     tbb::parallel_for(lo[2], hi[2], [&](int k) {
       for (int j = lo[1]; j < hi[1]; ++j) {
         const std::ptrdiff_t m0 = u.index(lo[0], j, k);
-        double* row = ud + m0;
-        const double* pr = pd + m0;
-        for (int i = 0; i < count; ++i) row[i] -= f * (pr[i] - pr[i - s]);
+        gradient_row(ud + m0, pd + m0, s, f, count);
       }
     });
     if (periodic_[c]) {
