@@ -11,6 +11,9 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -24,6 +27,56 @@ namespace idem::cfd {
 using detail::nan_max;
 using detail::parallel_box;
 
+namespace {
+
+// The largest |u| over the faces i < nx, j < ny of plane k; NaN when the sum of those |u| in
+// (j, i) order is not finite (a NaN or an infinity among them, or a sum that overflows).
+// With SSE2 the maximum runs in two lanes, exact in any order over finite values, beside a NaN
+// detector Σ |u|·0 (NaN exactly when some |u| is a NaN or an infinity); the ordered sum itself
+// is formed only when the maximum is so large that it might overflow.
+double plane_max(const Field& u, int k, int nx, int ny) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+#if defined(__SSE2__)
+  const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd();
+  __m128d vm = zero, vz = zero;
+  double m = 0, z = 0;
+  for (int j = 0; j < ny; ++j) {
+    const double* row = u.data() + u.index(0, j, k);
+    int i = 0;
+    for (; i + 1 < nx; i += 2) {
+      const __m128d a = _mm_andnot_pd(sign, _mm_loadu_pd(row + i));
+      vm = _mm_max_pd(a, vm);
+      vz = _mm_add_pd(vz, _mm_mul_pd(a, zero));
+    }
+    if (i < nx) {
+      const double a = std::fabs(row[i]);
+      m = a > m ? a : m;
+      z += a * 0.0;
+    }
+  }
+  double lanes_m[2], lanes_z[2];
+  _mm_storeu_pd(lanes_m, vm);
+  _mm_storeu_pd(lanes_z, vz);
+  if (!(z + lanes_z[0] + lanes_z[1] == 0.0)) return kNaN;
+  m = lanes_m[0] > m ? lanes_m[0] : m;
+  m = lanes_m[1] > m ? lanes_m[1] : m;
+  // A sum of n terms up to m stays below n·m·(1 + 2⁻⁵³)ⁿ: finite while m ≤ DBL_MAX / (2n).
+  if (!(m > std::numeric_limits<double>::max() / (2.0 * nx * ny))) return m;
+#endif
+  double mx = 0, sum = 0;
+  for (int j = 0; j < ny; ++j) {
+    const double* row = u.data() + u.index(0, j, k);
+    for (int i = 0; i < nx; ++i) {
+      const double a = std::fabs(row[i]);
+      mx = a > mx ? a : mx;
+      sum += a;
+    }
+  }
+  return std::isfinite(sum) ? mx : kNaN;
+}
+
+}  // namespace
+
 std::array<double, 3> FluidSolver::max_abs_velocity() const {
   if (umax_valid_) return umax_;
   std::array<double, 3> out{};
@@ -34,18 +87,7 @@ std::array<double, 3> FluidSolver::max_abs_velocity() const {
     hi[c] = n_[c] + 1;
     clip(lo, hi);
     std::vector<double> plane(hi[2], 0.0);
-    tbb::parallel_for(lo[2], hi[2], [&](int k) {
-      double m = 0, sum = 0;  // a NaN or inf anywhere makes the sum non-finite
-      for (int j = 0; j < hi[1]; ++j) {
-        const double* row = u.data() + u.index(0, j, k);
-        for (int i = 0; i < hi[0]; ++i) {
-          const double a = std::fabs(row[i]);
-          m = a > m ? a : m;
-          sum += a;
-        }
-      }
-      plane[k] = std::isfinite(sum) ? m : std::numeric_limits<double>::quiet_NaN();
-    });
+    tbb::parallel_for(lo[2], hi[2], [&](int k) { plane[k] = plane_max(u, k, hi[0], hi[1]); });
     double m = 0;
     for (double v : plane) m = nan_max(m, v);
     out[c] = m;
