@@ -86,30 +86,35 @@ void FluidSolver::fill_ghosts() {
       hi[a] = 1;
       const std::ptrdiff_t s = u.stride(a);
       const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(n_[a] - 1) * s;
-      const BoundaryCondition& blo = options_.boundaries[face_index(a, 0)];
-      const BoundaryCondition& bhi = options_.boundaries[face_index(a, 1)];
+      // The faces' types and wall velocities as values of their own, so that the loop over the
+      // boundary plane keeps them in registers (a store into the field cannot change them).
+      const BoundaryType tlo = options_.boundaries[face_index(a, 0)].type;
+      const BoundaryType thi = options_.boundaries[face_index(a, 1)].type;
+      const double vlo = options_.boundaries[face_index(a, 0)].velocity[c];
+      const double vhi = options_.boundaries[face_index(a, 1)].velocity[c];
       const bool two = n_[a] >= 2;
       const bool do_lo = a != 2 || low_end(), do_hi = a != 2 || high_end();
       if (a != 2) clip(lo, hi);
-      serial_box(lo, hi, [&](int i, int j, int k) {
+      double* ud = u.data();
+      serial_box(lo, hi, [&, tlo, thi, vlo, vhi, two, do_lo, do_hi, s, last, ud](int i, int j, int k) {
         const std::ptrdiff_t m = u.index(i, j, k);  // first cell along a
         const std::ptrdiff_t e = m + last;          // last cell along a
-        if (blo.type == BoundaryType::kPeriodic) {
-          u[m - s] = u[e];
-          u[e + s] = u[m];
+        if (tlo == BoundaryType::kPeriodic) {
+          ud[m - s] = ud[e];
+          ud[e + s] = ud[m];
           return;
         }
         if (do_lo) {
-          if (blo.type == BoundaryType::kWall)
-            u[m - s] = two ? (8.0 * blo.velocity[c] - 6.0 * u[m] + u[m + s]) / 3.0 : 2.0 * blo.velocity[c] - u[m];
+          if (tlo == BoundaryType::kWall)
+            ud[m - s] = two ? (8.0 * vlo - 6.0 * ud[m] + ud[m + s]) / 3.0 : 2.0 * vlo - ud[m];
           else
-            u[m - s] = u[m];
+            ud[m - s] = ud[m];
         }
         if (do_hi) {
-          if (bhi.type == BoundaryType::kWall)
-            u[e + s] = two ? (8.0 * bhi.velocity[c] - 6.0 * u[e] + u[e - s]) / 3.0 : 2.0 * bhi.velocity[c] - u[e];
+          if (thi == BoundaryType::kWall)
+            ud[e + s] = two ? (8.0 * vhi - 6.0 * ud[e] + ud[e - s]) / 3.0 : 2.0 * vhi - ud[e];
           else
-            u[e + s] = u[e];
+            ud[e + s] = ud[e];
         }
       });
     }
