@@ -63,75 +63,30 @@ void solve_line(const LineFactors& f, double* x, std::ptrdiff_t stride) {
   }
 }
 
-namespace {
-
-// solve_line_block on the transposed block t[i·kLineBlock + q] (unknown i of line q); FULL: the
-// block holds kLineBlock lines (the loops over them of fixed length).
-template <bool FULL>
-void solve_transposed(const LineFactors& f, double* t, int lines) {
-  constexpr int B = kLineBlock;
-  const int n = f.n, count = FULL ? B : lines;
-  for (int q = 0; q < count; ++q) t[q] *= f.inv[0];
-  for (int i = 1; i < n; ++i) {
-    double* row = t + i * B;
-    const double* prev = row - B;
-    const double l = f.lower[i], iv = f.inv[i];
-#pragma GCC ivdep
-    for (int q = 0; q < count; ++q) row[q] = (row[q] - l * prev[q]) * iv;
-  }
-  for (int i = n - 2; i >= 0; --i) {
-    double* row = t + i * B;
-    const double* next = row + B;
-    const double c = f.cp[i];
-#pragma GCC ivdep
-    for (int q = 0; q < count; ++q) row[q] -= c * next[q];
-  }
-  if (f.cyclic)
-    for (int q = 0; q < count; ++q) {
-      const double fact = (t[q] + f.top_right * t[(n - 1) * B + q] / f.gamma) / f.denominator;
-      for (int i = 0; i < n; ++i) t[i * B + q] -= fact * f.z[i];
-    }
-}
-
-}  // namespace
-
 void solve_line_block(const LineFactors& f, double* data, const std::ptrdiff_t* offsets, int count) {
   const int n = f.n;
   if (f.cyclic && n == 2) {
     for (int q = 0; q < count; ++q) solve_line(f, data + offsets[q], 1);
     return;
   }
-  // The block transposed, t[i·kLineBlock + q] = unknown i of line q, so that the sweeps run over
-  // contiguous values of the lines and vectorise.
-  constexpr int B = kLineBlock;
-  thread_local std::vector<double> scratch;
-  if (scratch.size() < static_cast<std::size_t>(n) * B) scratch.resize(static_cast<std::size_t>(n) * B);
-  double* t = scratch.data();
-  int q = 0;
-  for (; q + 1 < count; q += 2) {  // two lines at a time: pairs of neighbours in t
-    const double *xa = data + offsets[q], *xb = data + offsets[q + 1];
-    for (int i = 0; i < n; ++i) {
-      t[i * B + q] = xa[i];
-      t[i * B + q + 1] = xb[i];
+  double* x[kLineBlock];
+  for (int q = 0; q < count; ++q) {
+    x[q] = data + offsets[q];
+    x[q][0] *= f.inv[0];
+  }
+  for (int i = 1; i < n; ++i) {
+    const double l = f.lower[i], iv = f.inv[i];
+    for (int q = 0; q < count; ++q) x[q][i] = (x[q][i] - l * x[q][i - 1]) * iv;
+  }
+  for (int i = n - 2; i >= 0; --i) {
+    const double c = f.cp[i];
+    for (int q = 0; q < count; ++q) x[q][i] -= c * x[q][i + 1];
+  }
+  if (f.cyclic)
+    for (int q = 0; q < count; ++q) {
+      const double fact = (x[q][0] + f.top_right * x[q][n - 1] / f.gamma) / f.denominator;
+      for (int i = 0; i < n; ++i) x[q][i] -= fact * f.z[i];
     }
-  }
-  for (; q < count; ++q) {
-    const double* x = data + offsets[q];
-    for (int i = 0; i < n; ++i) t[i * B + q] = x[i];
-  }
-  if (count == B) solve_transposed<true>(f, t, count);
-  else solve_transposed<false>(f, t, count);
-  for (q = 0; q + 1 < count; q += 2) {
-    double *xa = data + offsets[q], *xb = data + offsets[q + 1];
-    for (int i = 0; i < n; ++i) {
-      xa[i] = t[i * B + q];
-      xb[i] = t[i * B + q + 1];
-    }
-  }
-  for (; q < count; ++q) {
-    double* x = data + offsets[q];
-    for (int i = 0; i < n; ++i) x[i] = t[i * B + q];
-  }
 }
 
 void solve_lines(const LineFactors& f, double* x0, std::ptrdiff_t stride, int width, const double* add) {

@@ -45,9 +45,8 @@ void solve_line(const LineFactors& f, double* x, std::ptrdiff_t stride);
 constexpr int kLineBlock = 16;
 
 // Solves `count` ≤ kLineBlock lines that are contiguous along themselves (stride 1), line q
-// starting at data + offsets[q] (lines along x). The block is copied into a transposed scratch
-// (per thread) and the sweeps run over the lines innermost, so that the independent recurrences
-// vectorise and overlap in the pipeline instead of waiting on each other.
+// starting at data + offsets[q] (lines along x). The sweeps run over the lines innermost, so the independent
+// recurrences overlap in the pipeline instead of waiting on each other.
 void solve_line_block(const LineFactors& f, double* data, const std::ptrdiff_t* offsets, int count);
 
 // Solves `width` neighbouring lines at once, line q at x0 + q with its unknowns `stride` apart
