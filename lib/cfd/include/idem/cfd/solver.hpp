@@ -106,7 +106,8 @@ class SlabComm;
 struct FluidTimes {
   double poisson = 0;  // the pressure solves (distributed: the transposes included)
   double halo = 0;     // ghost-plane exchanges (0 on one rank)
-  double z_lines = 0;  // the Crank–Nicolson solves along z (distributed: the pipeline waits included)
+  double z_lines = 0;  // the Crank–Nicolson solves along z (one rank: with the sum u* = u + δ that ends
+                       // them; distributed: the pipeline waits included)
   double reduce = 0;   // reductions and gathers of sums (0 on one rank)
   double step = 0;     // step() as a whole
 };
