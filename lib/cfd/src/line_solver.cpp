@@ -89,10 +89,16 @@ void solve_line_block(const LineFactors& f, double* data, const std::ptrdiff_t* 
     }
 }
 
-void solve_lines(const LineFactors& f, double* x0, std::ptrdiff_t stride, int width) {
+void solve_lines(const LineFactors& f, double* x0, std::ptrdiff_t stride, int width, const double* add) {
   const int n = f.n;
   if (f.cyclic && n == 2) {
-    for (int q = 0; q < width; ++q) solve_line(f, x0 + q, stride);
+    for (int q = 0; q < width; ++q) {
+      solve_line(f, x0 + q, stride);
+      if (add) {
+        x0[q] += add[q];
+        x0[q + stride] += add[q + stride];
+      }
+    }
     return;
   }
   for (int q = 0; q < width; ++q) x0[q] *= f.inv[0];
@@ -102,18 +108,37 @@ void solve_lines(const LineFactors& f, double* x0, std::ptrdiff_t stride, int wi
     const double l = f.lower[i], iv = f.inv[i];
     for (int q = 0; q < width; ++q) row[q] = (row[q] - l * prev[q]) * iv;
   }
+  // Not cyclic: row i + 1 is final once row i has used it.
+  const bool add_now = add && !f.cyclic;
   for (int i = n - 2; i >= 0; --i) {
     double* row = x0 + i * stride;
-    const double* next = row + stride;
+    double* next = row + stride;
     const double c = f.cp[i];
-    for (int q = 0; q < width; ++q) row[q] -= c * next[q];
+    if (add_now) {
+      const double* a = add + (i + 1) * stride;
+#pragma GCC ivdep
+      for (int q = 0; q < width; ++q) {
+        row[q] -= c * next[q];
+        next[q] += a[q];
+      }
+    } else {
+      for (int q = 0; q < width; ++q) row[q] -= c * next[q];
+    }
   }
+  if (add_now)
+    for (int q = 0; q < width; ++q) x0[q] += add[q];
   if (f.cyclic) {
     const double* last = x0 + (n - 1) * stride;
     for (int q = 0; q < width; ++q) {
       const double fact = (x0[q] + f.top_right * last[q] / f.gamma) / f.denominator;
       for (int i = 0; i < n; ++i) x0[q + i * stride] -= fact * f.z[i];
     }
+    if (add)
+      for (int i = 0; i < n; ++i) {
+        double* row = x0 + i * stride;
+        const double* a = add + i * stride;
+        for (int q = 0; q < width; ++q) row[q] += a[q];
+      }
   }
 }
 
