@@ -228,7 +228,7 @@ TEST(CoupledStep, LoadIsTheSumOfItsPartsAndTheDemSubCycles) {
     EXPECT_GT(load.exchange.force.norm(), 0.0);
     EXPECT_GT(load.exchange.torque.norm(), 0.0);
     const double dem_dt = run.dem_time_step();
-    EXPECT_EQ(dem_dt, 0.25 * run.dem_critical_step());
+    EXPECT_EQ(dem_dt, dem::DemSettings{}.safety * run.dem_critical_step());
     EXPECT_EQ(info.dem_dt, dem_dt);
     EXPECT_EQ(info.dem_substeps, static_cast<int>(std::floor(dt / dem_dt)));
     EXPECT_EQ(info.dt, info.dem_substeps * dem_dt);

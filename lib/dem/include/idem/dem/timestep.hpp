@@ -11,7 +11,9 @@
 // period is some 1.7 times longer. The default is set by a convergence study against the
 // experiment's own noise (bench/dem_step_convergence.sh): at 0.5 the column's x_disp, runout and
 // peak E_x move from those at 0.25 by less than another seed or a halved step moves them; at
-// 1.0 x_disp is biased low (−3 % to −4 %, five of five pairs).
+// 1.0 x_disp is biased low (−3 % to −4 %, five of five pairs). An undamped elastic head-on
+// collision of two level-set spheres keeps its kinetic energy within 0.3–0.6 % at steps of
+// 0.275–0.6 of the critical one (0.60 % at 0.5; tests/unit/dem/test_dynamics.cpp).
 #pragma once
 
 #include <string>
