@@ -42,3 +42,9 @@ set_target_properties(bench_mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 add_executable(bench_resolution bench_resolution.cpp)
 target_link_libraries(bench_resolution PRIVATE idem::levelset idem::io)
 set_target_properties(bench_resolution PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The coupling's solid fraction alone on an assembly in the wet tank: its cost per update and a
+# checksum of the result (bench_coverage.cpp's header; bench/README.md).
+add_executable(bench_coverage bench_coverage.cpp)
+target_link_libraries(bench_coverage PRIVATE idem::coupling)
+set_target_properties(bench_coverage PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

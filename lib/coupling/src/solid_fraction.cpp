@@ -60,7 +60,7 @@ void SolidFractionOptions::check() const { options().check(*this, "coupling.soli
 namespace {
 
 // Sub-lattice nodes held in one cache before the fill falls back to one cell at a time (8 bytes
-// each: 32 MiB).
+// each for φ, 1 for a sign: at most 32 MiB).
 constexpr std::size_t kMaxLatticeNodes = std::size_t(1) << 22;
 // The uniform-cell test compares φ with a bound measured on float samples: a relative margin
 // keeps rounding in the interpolation from ever turning a partial cell into a uniform one.
@@ -107,9 +107,12 @@ Placement place(const dem::Shape& shape, const dem::Grain& grain, long index) {
 
 // φ on the sub-lattice of the fluid grid: node (g_x, g_y, g_z) sits at lo + (h/n)·g. Positions come
 // from the global integer indices alone, so a value is the same bits whichever cell asks for it.
+// With signs only (the corner-count rule, on samples already checked to be finite) the cache holds
+// one byte per node (0: not yet evaluated, 1: φ ≥ 0, 2: φ < 0); otherwise φ itself.
 class Lattice {
  public:
-  Lattice(const Placement& p, const cfd::Grid& grid, int n) : p_(p), n_(n) {
+  Lattice(const Placement& p, const cfd::Grid& grid, int n, bool signs_only)
+      : p_(p), n_(n), signs_only_(signs_only), lower_(p.phi->lower()), upper_(p.phi->upper()) {
     for (int a = 0; a < 3; ++a) {
       lo_[a] = grid.lo[a];
       sub_[a] = grid.spacing(a) / n;
@@ -121,50 +124,95 @@ class Lattice {
       base_[a] = static_cast<long>(first[a]) * n_;
       dims_[a] = static_cast<long>(count[a]) * n_ + 1;
     }
-    values_.assign(static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]), kUnset);
+    const auto size = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]);
+    if (signs_only_) signs_.assign(size, 0);
+    else values_.assign(size, kUnset);
   }
   Eigen::Vector3d body(long gx, long gy, long gz) const {
     const Eigen::Vector3d x(lo_[0] + sub_[0] * gx, lo_[1] + sub_[1] * gy, lo_[2] + sub_[2] * gz);
     return p_.to_body * (x - p_.centre);
   }
-  // With signs only (the corner-count rule, on samples already checked to be finite), a node in
-  // the level set's box is −1 or +1 by the contact's own query, whose coarse map settles most
-  // outside points without interpolating: the sign is that of value() (the same interpolation,
-  // and a cell whose corners are all ≥ 0 interpolates to ≥ 0).
-  void set_signs_only(bool on) { signs_only_ = on; }
-  double value(long gx, long gy, long gz) {
-    double& v = values_[static_cast<std::size_t>(((gz - base_[2]) * dims_[1] + (gy - base_[1])) * dims_[0] + (gx - base_[0]))];
-    if (std::isnan(v)) {
-      const Eigen::Vector3d b = body(gx, gy, gz);
-      if (signs_only_ && p_.phi->contains(b)) {
-        double phi = 0;
-        Eigen::Vector3d gradient;
-        v = p_.phi->inside_query(b, phi, gradient) ? -1.0 : 1.0;
-        return v;
-      }
-      v = p_.phi->value(b);
-      if (!std::isfinite(v)) {
-        const Eigen::Vector3d x(lo_[0] + sub_[0] * gx, lo_[1] + sub_[1] * gy, lo_[2] + sub_[2] * gz);
-        throw NumericalError(cat("coupling: ", grain_label(p_), ": φ is ", v, " at (", x.transpose(),
-                                 ") m (not finite): its level set holds non-finite values"));
-      }
+  // The inside flags (1 where φ < 0, else 0) of the `count` nodes gx … gx + count − 1 of row
+  // (gy, gz), into `inside`: from value() unless signs only. With signs only, a node in the level
+  // set's box takes the sign of the contact's query (levelset::Grid::inside_query, here through
+  // its inline halves locate_and_prefetch and interpolate: the same operations), whose coarse map
+  // settles most outside points without interpolating; its sign is that of value() (the same
+  // interpolation, and a cell whose corners are all ≥ 0 interpolates to ≥ 0). A node beyond the
+  // box takes the sign of value().
+  void inside_row(long gx, long gy, long gz, int count, int* inside) {
+    if (!signs_only_) {
+      for (int m = 0; m < count; ++m) inside[m] = value(gx + m, gy, gz) < 0 ? 1 : 0;
+      return;
     }
+    std::uint8_t* s = &signs_[index(gx, gy, gz)];
+    for (int m = 0; m < count; ++m) {
+      if (!s[m]) {
+        const Eigen::Vector3d b = body(gx + m, gy, gz);
+        bool in;
+        if ((b.array() >= lower_.array()).all() && (b.array() <= upper_.array()).all()) {
+          const levelset::Grid::Cell cell = p_.phi->locate_and_prefetch(b);
+          double phi = 0;
+          Eigen::Vector3d gradient;
+          in = cell.offset >= 0 && p_.phi->interpolate(cell, phi, gradient);
+        } else {
+          in = checked_value(b, gx + m, gy, gz) < 0;
+        }
+        s[m] = in ? 2 : 1;
+      }
+      inside[m] = s[m] >> 1;
+    }
+  }
+  // φ at a node (not with signs only).
+  double value(long gx, long gy, long gz) {
+    double& v = values_[index(gx, gy, gz)];
+    if (std::isnan(v)) v = checked_value(body(gx, gy, gz), gx, gy, gz);
     return v;
   }
 
  private:
   static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  std::size_t index(long gx, long gy, long gz) const {
+    return static_cast<std::size_t>(((gz - base_[2]) * dims_[1] + (gy - base_[1])) * dims_[0] + (gx - base_[0]));
+  }
+  double checked_value(const Eigen::Vector3d& b, long gx, long gy, long gz) const {
+    const double v = p_.phi->value(b);
+    if (!std::isfinite(v)) {
+      const Eigen::Vector3d x(lo_[0] + sub_[0] * gx, lo_[1] + sub_[1] * gy, lo_[2] + sub_[2] * gz);
+      throw NumericalError(cat("coupling: ", grain_label(p_), ": φ is ", v, " at (", x.transpose(),
+                               ") m (not finite): its level set holds non-finite values"));
+    }
+    return v;
+  }
   const Placement& p_;
   int n_;
+  bool signs_only_;
+  Eigen::Vector3d lower_, upper_;  // the level set's box
   std::array<double, 3> lo_{}, sub_{};
   std::array<long, 3> base_{}, dims_{};
   std::vector<double> values_;
-  bool signs_only_ = false;
+  std::vector<std::uint8_t> signs_;
 };
 
 // Scratch of evaluate_cell, kept across the cells of one grain.
 struct CellWork {
   std::vector<double> inside, magnitude, x, xy;
+  // Corner count: one row of inside flags, and per node index along an axis the number of
+  // sub-cubes of the whole cell (`all`), of its lower half (`lower`) and of its upper half
+  // (`upper`) along that axis that have the node as a corner.
+  std::vector<int> flags, all, lower, upper;
+  void weights(int n) {
+    if (static_cast<int>(all.size()) == n + 1) return;
+    flags.assign(n + 1, 0);
+    all.assign(n + 1, 0);
+    lower.assign(n + 1, 0);
+    upper.assign(n + 1, 0);
+    for (int s = 0; s <= n; ++s)
+      for (int c : {s - 1, s}) {
+        if (c < 0 || c >= n) continue;
+        ++all[s];
+        ++(c < n / 2 ? lower : upper)[s];
+      }
+  }
 };
 
 // The fraction of cell c; `bound` = |L| of the shape for the uniform-cell test, < 0 for none.
@@ -194,23 +242,53 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
       }
     }
   }
-  // The corners into `work`, then each sub-cube's sums over its eight corners, separably (pairs
-  // along x, then y, then z). Corner-count: `inside` holds 0/1 flags, whose sums are exact.
-  const bool count_rule = o.rule == CornerRule::kCornerCount;
   const int m = n + 1;
+  if (o.rule == CornerRule::kCornerCount) {
+    // A sub-cube's fraction is (inside corners)/8, so every sum below is a whole number of
+    // corners: counted as integers, node by node with the number of sub-cubes (of the cell, of
+    // each half) that share the node, the totals are exactly the double sums over sub-cubes.
+    work.weights(n);
+    long total = 0, halves[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+    const int* w = work.all.data();
+    const int* lower = work.lower.data();
+    const int* upper = work.upper.data();
+    for (int r = 0; r < m; ++r)
+      for (int q = 0; q < m; ++q) {
+        lattice.inside_row(x0, y0 + q, z0 + r, m, work.flags.data());
+        long row = 0, row_lower = 0, row_upper = 0;
+        for (int s = 0; s < m; ++s) {
+          const int f = work.flags[s];
+          row += f * w[s];
+          row_lower += f * lower[s];
+          row_upper += f * upper[s];
+        }
+        const long wqr = static_cast<long>(w[q]) * w[r];
+        total += wqr * row;
+        halves[0][0] += wqr * row_lower;
+        halves[0][1] += wqr * row_upper;
+        halves[1][0] += static_cast<long>(lower[q]) * w[r] * row;
+        halves[1][1] += static_cast<long>(upper[q]) * w[r] * row;
+        halves[2][0] += static_cast<long>(w[q]) * lower[r] * row;
+        halves[2][1] += static_cast<long>(w[q]) * upper[r] * row;
+      }
+    // Divisions, not products with 1/n³, so that a full cell gives exactly 1 and its halves 0.5.
+    const double norm = 8.0 * n * n * n;
+    out.fraction = std::min(1.0, static_cast<double>(total) / norm);
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) out.half[a][side] = std::min(0.5, static_cast<double>(halves[a][side]) / norm);
+    return out;
+  }
+  // Level-set weighted: the corners into `work`, then each sub-cube's sums over its eight
+  // corners, separably (pairs along x, then y, then z).
   work.inside.resize(static_cast<std::size_t>(m) * m * m);
-  if (!count_rule) work.magnitude.resize(work.inside.size());
+  work.magnitude.resize(work.inside.size());
   for (int r = 0; r < m; ++r)
     for (int q = 0; q < m; ++q)
       for (int s = 0; s < m; ++s) {
         const double v = lattice.value(x0 + s, y0 + q, z0 + r);
         const std::size_t i = (static_cast<std::size_t>(r) * m + q) * m + s;
-        if (count_rule) {
-          work.inside[i] = v < 0 ? 1.0 : 0.0;
-        } else {
-          work.inside[i] = v < 0 ? -v : 0.0;
-          work.magnitude[i] = std::fabs(v);
-        }
+        work.inside[i] = v < 0 ? -v : 0.0;
+        work.magnitude[i] = std::fabs(v);
       }
   auto sum_corners = [&](std::vector<double>& v, std::vector<double>& x, std::vector<double>& xy) {
     x.resize(static_cast<std::size_t>(m) * m * n);
@@ -236,22 +314,20 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
         }
   };
   sum_corners(work.inside, work.x, work.xy);
-  if (!count_rule) sum_corners(work.magnitude, work.x, work.xy);
+  sum_corners(work.magnitude, work.x, work.xy);
   double total = 0;
   double halves[3][2] = {{0, 0}, {0, 0}, {0, 0}};
   for (int r = 0; r < n; ++r)
     for (int q = 0; q < n; ++q)
       for (int s = 0; s < n; ++s) {
         const std::size_t i = (static_cast<std::size_t>(r) * n + q) * n + s;
-        double f = work.inside[i];  // corner count: inside corners (0 … 8)
-        if (!count_rule) f = work.magnitude[i] > 0 ? f / work.magnitude[i] : 0.0;
+        const double f = work.magnitude[i] > 0 ? work.inside[i] / work.magnitude[i] : 0.0;
         total += f;
         halves[0][s >= half] += f;
         halves[1][q >= half] += f;
         halves[2][r >= half] += f;
       }
-  // Divisions, not products with 1/n³, so that a full cell gives exactly 1 and its halves 0.5.
-  const double norm = (count_rule ? 8.0 : 1.0) * n * n * n;
+  const double norm = 1.0 * n * n * n;
   out.fraction = std::min(1.0, total / norm);
   for (int a = 0; a < 3; ++a)
     for (int side = 0; side < 2; ++side) out.half[a][side] = std::min(0.5, halves[a][side] / norm);
@@ -328,8 +404,7 @@ GrainCoverage fill_grain(const cfd::Grid& grid, const SolidFractionOptions& o, c
     return true;
   };
   const int n = o.subdivisions;
-  Lattice lattice(p, grid, n);
-  lattice.set_signs_only(o.rule == CornerRule::kCornerCount);
+  Lattice lattice(p, grid, n, o.rule == CornerRule::kCornerCount);
   const std::size_t nodes = static_cast<std::size_t>(count[0] * n + 1) * (count[1] * n + 1) * (count[2] * n + 1);
   const bool shared = nodes <= kMaxLatticeNodes;
   if (shared) lattice.cover(box_lo, count);
@@ -434,7 +509,7 @@ CellFraction cell_solid_fraction(const dem::Shape& shape, const dem::Grain& grai
       throw ConfigError(cat("coupling: cell (", cell[0], ", ", cell[1], ", ", cell[2], ") is outside the fluid grid of ",
                             grid.cells[0], " x ", grid.cells[1], " x ", grid.cells[2], " cells"));
   const Placement p = place(shape, grain, -1);
-  Lattice lattice(p, grid, options.subdivisions);
+  Lattice lattice(p, grid, options.subdivisions, false);
   lattice.cover(cell, {1, 1, 1});
   CellWork work;
   return evaluate_cell(grid, options, p, lattice, cell, -1.0, work);
