@@ -65,6 +65,14 @@ constexpr std::size_t kMaxLatticeNodes = std::size_t(1) << 22;
 // The uniform-cell test compares φ with a bound measured on float samples: a relative margin
 // keeps rounding in the interpolation from ever turning a partial cell into a uniform one.
 constexpr double kBoundMargin = 1.0 + 1e-6;
+// The uniform-cell test on the samples around a cell (settled_by_samples) widens the box of the
+// cell's corners in the body frame by this many level-set cells: far more than the rounding of
+// the body coordinates of the nodes inside the cell (~1e-12 cells), so that every node lies in it.
+constexpr double kRegionMargin = 1e-6;
+// A sample below −kDeepMargin × (the shape's largest |φ|) is "deep": the trilinear interpolant of
+// eight deep samples is negative through rounding too (the rounding of its three stages of
+// interpolation stays below 1e-14 of the largest |φ| of the eight).
+constexpr double kDeepMargin = 1e-9;
 
 void check_grid(const cfd::Grid& g) {
   for (int a = 0; a < 3; ++a) {
@@ -215,23 +223,75 @@ struct CellWork {
   }
 };
 
-// The fraction of cell c; `bound` = |L| of the shape for the uniform-cell test, < 0 for none.
+// What the shortcut for provably uniform cells knows of a shape.
+struct Uniform {
+  double bound = -1;  // |L| (m of φ per m); < 0: no shortcut
+  double deep = 0;    // m: kDeepMargin × the shape's largest |φ|
+};
+
+// Whether the level set's samples around a cell settle it, from the body coordinates of its eight
+// corners: 0 (empty) when no sample of the level-set cells that the corners' box (widened by
+// kRegionMargin) meets is negative; 1 (solid) when that box lies in the level set's box and every
+// such sample is below −deep; −1 otherwise. Every node of the cell lies in the widened box, so the
+// query at it interpolates in one of those level-set cells (at the nearest point of the box, for
+// value() beyond it). Empty: a cell with no negative corner interpolates to ≥ 0 (its bit in the
+// coarse map is clear for inside_query, and value() adds a distance ≥ 0 beyond the box), so every
+// node counts as outside, by either rule. Solid: eight deep corners interpolate to < 0, so every
+// node counts as inside, the corner count is 8 everywhere and the weighted rule's Σ max(−φ, 0) and
+// Σ |φ| are the same sums: both give exactly 1, and 0.5 for each half, as the sub-cubes would.
+int settled_by_samples(const levelset::Grid& phi, const Eigen::Vector3d (&corners)[8], double deep) {
+  const auto& d = phi.dims();
+  const double inv = 1.0 / phi.spacing();
+  int first[3], last[3];
+  bool within = true;
+  for (int a = 0; a < 3; ++a) {
+    double lo = corners[0][a], hi = lo;
+    for (int c = 1; c < 8; ++c) {
+      lo = std::min(lo, corners[c][a]);
+      hi = std::max(hi, corners[c][a]);
+    }
+    const double glo = (lo - phi.origin()[a]) * inv - kRegionMargin, ghi = (hi - phi.origin()[a]) * inv + kRegionMargin;
+    within = within && glo >= 0 && ghi <= d[a] - 1;
+    // The level-set cells as levelset::Grid locates a point: clamped into 0 … d − 2.
+    const double top = d[a] - 2;
+    first[a] = static_cast<int>(std::clamp(std::floor(glo), 0.0, top));
+    last[a] = static_cast<int>(std::clamp(std::floor(ghi), 0.0, top)) + 1;  // their last node
+  }
+  const float* v = phi.values().data();
+  const std::size_t sy = static_cast<std::size_t>(d[0]), sz = sy * d[1];
+  bool negative = false, shallow = !within;
+  for (int k = first[2]; k <= last[2]; ++k)
+    for (int j = first[1]; j <= last[1]; ++j) {
+      const float* row = v + k * sz + j * sy;
+      for (int i = first[0]; i <= last[0]; ++i) {
+        const double sample = row[i];
+        negative = negative || sample < 0;
+        shallow = shallow || !(sample < -deep);
+        if (negative && shallow) return -1;
+      }
+    }
+  return negative ? 1 : 0;
+}
+
+// The fraction of cell c, with the shortcut for provably uniform cells when u.bound ≥ 0.
 CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o, const Placement& p, Lattice& lattice,
-                           const std::array<int, 3>& c, double bound, CellWork& work) {
+                           const std::array<int, 3>& c, const Uniform& u, CellWork& work) {
   const int n = o.subdivisions, half = n / 2;
   const long x0 = static_cast<long>(c[0]) * n, y0 = static_cast<long>(c[1]) * n, z0 = static_cast<long>(c[2]) * n;
   CellFraction out;
   out.cell = c;
-  if (bound >= 0) {
+  if (u.bound >= 0) {
     bool in_box = true;
     const Eigen::Vector3d lo = p.phi->lower(), hi = p.phi->upper();
-    for (int corner = 0; corner < 8 && in_box; ++corner) {
-      const Eigen::Vector3d b = lattice.body(x0 + (corner & 1) * n, y0 + ((corner >> 1) & 1) * n, z0 + ((corner >> 2) & 1) * n);
-      in_box = (b.array() >= lo.array()).all() && (b.array() <= hi.array()).all();
+    Eigen::Vector3d corners[8];
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d& b = corners[corner] =
+          lattice.body(x0 + (corner & 1) * n, y0 + ((corner >> 1) & 1) * n, z0 + ((corner >> 2) & 1) * n);
+      in_box = in_box && (b.array() >= lo.array()).all() && (b.array() <= hi.array()).all();
     }
     if (in_box) {
       const auto h = grid.spacing();
-      const double reach = kBoundMargin * bound * 0.5 * std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+      const double reach = kBoundMargin * u.bound * 0.5 * std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
       // φ itself (the lattice may hold signs only); the corners lie in the box, so the centre does.
       const double centre = p.phi->value(lattice.body(x0 + half, y0 + half, z0 + half));
       if (centre >= reach) return out;  // φ ≥ 0 in the whole cell: empty
@@ -240,6 +300,13 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
         for (auto& hh : out.half) hh = {0.5, 0.5};
         return out;
       }
+    }
+    const int settled = settled_by_samples(*p.phi, corners, u.deep);
+    if (settled == 0) return out;
+    if (settled == 1) {
+      out.fraction = 1.0;
+      for (auto& hh : out.half) hh = {0.5, 0.5};
+      return out;
     }
   }
   const int m = n + 1;
@@ -335,11 +402,13 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
 }
 
 // |L| of a shape's samples: per body axis the largest |Δφ| between neighbouring nodes over the
-// spacing, combined as a vector norm (the bound on |∇φ| of the trilinear interpolant).
-double gradient_bound(const dem::Shape& shape) {
+// spacing, combined as a vector norm (the bound on |∇φ| of the trilinear interpolant); and the
+// largest |φ| of the samples, into `largest`.
+double gradient_bound(const dem::Shape& shape, double& largest) {
   const levelset::Grid& g = shape.phi;
   const auto d = g.dims();
   double l[3] = {0, 0, 0};
+  largest = 0;
   for (int k = 0; k < d[2]; ++k)
     for (int j = 0; j < d[1]; ++j)
       for (int i = 0; i < d[0]; ++i) {
@@ -347,6 +416,7 @@ double gradient_bound(const dem::Shape& shape) {
         if (!std::isfinite(v))
           throw NumericalError(cat("coupling: shape '", shape.name, "': φ is ", v, " at node (", i, ", ", j, ", ", k,
                                    ") of its level set (not finite)"));
+        largest = std::max(largest, std::fabs(v));
         if (i + 1 < d[0]) l[0] = std::max(l[0], std::fabs(g.at(i + 1, j, k) - v));
         if (j + 1 < d[1]) l[1] = std::max(l[1], std::fabs(g.at(i, j + 1, k) - v));
         if (k + 1 < d[2]) l[2] = std::max(l[2], std::fabs(g.at(i, j, k + 1) - v));
@@ -375,7 +445,7 @@ int cell_of(const cfd::Grid& grid, int a, double x) {
 }
 
 GrainCoverage fill_grain(const cfd::Grid& grid, const SolidFractionOptions& o, const dem::Shape& shape,
-                         const Placement& p, double bound) {
+                         const Placement& p, const Uniform& uniform) {
   GrainCoverage out;
   const Eigen::Vector3d& c = p.centre;
   for (int a = 0; a < 3; ++a)
@@ -447,7 +517,7 @@ GrainCoverage fill_grain(const cfd::Grid& grid, const SolidFractionOptions& o, c
     if (o.record_examined) out.examined_cells.push_back(q);
     if (o.skip_uniform_cells && beyond(q)) continue;  // no solid lies beyond the bounding sphere
     if (!shared) lattice.cover(q, {1, 1, 1});
-    CellFraction f = evaluate_cell(grid, o, p, lattice, q, bound, work);
+    CellFraction f = evaluate_cell(grid, o, p, lattice, q, uniform, work);
     if (!(f.fraction > 0)) continue;
     for (int a = 0; a < 3; ++a)
       if (q[a] < ball_lo[a] || q[a] > ball_hi[a])
@@ -512,7 +582,7 @@ CellFraction cell_solid_fraction(const dem::Shape& shape, const dem::Grain& grai
   Lattice lattice(p, grid, options.subdivisions, false);
   lattice.cover(cell, {1, 1, 1});
   CellWork work;
-  return evaluate_cell(grid, options, p, lattice, cell, -1.0, work);
+  return evaluate_cell(grid, options, p, lattice, cell, Uniform{}, work);
 }
 
 SolidCoverage::SolidCoverage(const cfd::Grid& grid, SolidFractionOptions options)
@@ -590,7 +660,9 @@ void SolidCoverage::update(const dem::System& system) {
         if (b.data == phi.values().data() && b.size == phi.values().size() && b.spacing == phi.spacing() &&
             b.origin == phi.origin() && b.fingerprint == print)
           continue;
-        b.gradient_bound = gradient_bound(system.shapes[s]);
+        double largest = 0;
+        b.gradient_bound = gradient_bound(system.shapes[s], largest);
+        b.deep = kDeepMargin * largest;
         b.data = phi.values().data();
         b.size = phi.values().size();
         b.spacing = phi.spacing();
@@ -643,8 +715,10 @@ void SolidCoverage::update(const dem::System& system) {
       const dem::Grain& grain = system.grains[g];
       const dem::Shape& shape = system.shapes[grain.shape];
       const Placement p = place(shape, grain, static_cast<long>(g));
-      const double bound = options_.skip_uniform_cells ? shape_bounds_[grain.shape].gradient_bound : -1.0;
-      grains_[g] = fill_grain(grid_, options_, shape, p, bound);
+      Uniform uniform;
+      if (options_.skip_uniform_cells)
+        uniform = Uniform{shape_bounds_[grain.shape].gradient_bound, shape_bounds_[grain.shape].deep};
+      grains_[g] = fill_grain(grid_, options_, shape, p, uniform);
       computed_at_[g] = Pose{grain.shape, grain.position, grain.orientation};
     }
   });

@@ -34,6 +34,12 @@
 // |L|·(half the cell diagonal). A cell with φ_centre < −|L|·r_cell is solid (fraction 1) and one
 // with φ_centre ≥ |L|·r_cell is empty, exactly what the sub-cubes would give; so is a cell wholly
 // beyond the shape's bounding sphere (dem::Shape::bounding_radius encloses the solid).
+// Otherwise the level set's samples around the cell decide when they can: the trilinear value at
+// a point is a convex combination of the eight samples of the level-set cell holding it, so a cell
+// whose body-frame box meets no level-set cell with a negative sample is empty, and one whose box
+// lies in the level set's box with every such sample negative by more than 1e-9 of the shape's
+// largest |φ| (a margin far beyond the interpolation's rounding) is solid; again exactly what the
+// sub-cubes would give, by either rule.
 // With the corner-count rule the fill needs only the sign of φ at a corner, which it takes from
 // the contact's query (levelset::Grid::inside_query: its coarse map settles most outside points
 // without interpolating; same sign as value()).
@@ -187,6 +193,7 @@ class SolidCoverage {
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     std::uint64_t fingerprint = 0;
     double gradient_bound = 0;  // |L| (m of φ per m)
+    double deep = 0;            // m: below −deep a sample is deep (solid_fraction.cpp), 1e-9 of the largest |φ|
   };
 
   cfd::Grid grid_;
