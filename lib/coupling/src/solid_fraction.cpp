@@ -153,11 +153,14 @@ class Lattice {
       return;
     }
     std::uint8_t* s = &signs_[index(gx, gy, gz)];
+    const double y = lo_[1] + sub_[1] * gy, z = lo_[2] + sub_[2] * gz;  // body()'s, once per row
     for (int m = 0; m < count; ++m) {
       if (!s[m]) {
-        const Eigen::Vector3d b = body(gx + m, gy, gz);
+        const Eigen::Vector3d b = p_.to_body * (Eigen::Vector3d(lo_[0] + sub_[0] * (gx + m), y, z) - p_.centre);
         bool in;
-        if ((b.array() >= lower_.array()).all() && (b.array() <= upper_.array()).all()) {
+        // levelset::Grid::contains, without branches.
+        if ((b[0] >= lower_[0]) & (b[1] >= lower_[1]) & (b[2] >= lower_[2]) & (b[0] <= upper_[0]) &
+            (b[1] <= upper_[1]) & (b[2] <= upper_[2])) {
           const levelset::Grid::Cell cell = p_.phi->locate_and_prefetch(b);
           double phi = 0;
           Eigen::Vector3d gradient;
