@@ -146,8 +146,9 @@ class Lattice {
   // its inline halves locate_and_prefetch and interpolate: the same operations), whose coarse map
   // settles most outside points without interpolating; its sign is that of value() (the same
   // interpolation, and a cell whose corners are all ≥ 0 interpolates to ≥ 0). A node beyond the
-  // box takes the sign of value().
-  void inside_row(long gx, long gy, long gz, int count, int* inside) {
+  // box takes the sign of value(). in_box: the caller knows every node of the row to lie in the
+  // level set's box (the test is then skipped: it would pass).
+  void inside_row(long gx, long gy, long gz, int count, int* inside, bool in_box) {
     if (!signs_only_) {
       for (int m = 0; m < count; ++m) inside[m] = value(gx + m, gy, gz) < 0 ? 1 : 0;
       return;
@@ -159,8 +160,8 @@ class Lattice {
         const Eigen::Vector3d b = p_.to_body * (Eigen::Vector3d(lo_[0] + sub_[0] * (gx + m), y, z) - p_.centre);
         bool in;
         // levelset::Grid::contains, without branches.
-        if ((b[0] >= lower_[0]) & (b[1] >= lower_[1]) & (b[2] >= lower_[2]) & (b[0] <= upper_[0]) &
-            (b[1] <= upper_[1]) & (b[2] <= upper_[2])) {
+        if (in_box || ((b[0] >= lower_[0]) & (b[1] >= lower_[1]) & (b[2] >= lower_[2]) & (b[0] <= upper_[0]) &
+                       (b[1] <= upper_[1]) & (b[2] <= upper_[2]))) {
           const levelset::Grid::Cell cell = p_.phi->locate_and_prefetch(b);
           double phi = 0;
           Eigen::Vector3d gradient;
@@ -242,11 +243,12 @@ struct Uniform {
 // node counts as outside, by either rule. Solid: eight deep corners interpolate to < 0, so every
 // node counts as inside, the corner count is 8 everywhere and the weighted rule's Σ max(−φ, 0) and
 // Σ |φ| are the same sums: both give exactly 1, and 0.5 for each half, as the sub-cubes would.
-int settled_by_samples(const levelset::Grid& phi, const Eigen::Vector3d (&corners)[8], double deep) {
+// `within`: whether the widened box lies in the level set's box (then so does every node).
+int settled_by_samples(const levelset::Grid& phi, const Eigen::Vector3d (&corners)[8], double deep, bool& within) {
   const auto& d = phi.dims();
   const double inv = 1.0 / phi.spacing();
   int first[3], last[3];
-  bool within = true;
+  within = true;
   for (int a = 0; a < 3; ++a) {
     double lo = corners[0][a], hi = lo;
     for (int c = 1; c < 8; ++c) {
@@ -283,6 +285,7 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
   const long x0 = static_cast<long>(c[0]) * n, y0 = static_cast<long>(c[1]) * n, z0 = static_cast<long>(c[2]) * n;
   CellFraction out;
   out.cell = c;
+  bool nodes_in_box = false;  // every node of the cell lies in the level set's box (known)
   if (u.bound >= 0) {
     bool in_box = true;
     const Eigen::Vector3d lo = p.phi->lower(), hi = p.phi->upper();
@@ -304,7 +307,7 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
         return out;
       }
     }
-    const int settled = settled_by_samples(*p.phi, corners, u.deep);
+    const int settled = settled_by_samples(*p.phi, corners, u.deep, nodes_in_box);
     if (settled == 0) return out;
     if (settled == 1) {
       out.fraction = 1.0;
@@ -324,7 +327,7 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
     const int* upper = work.upper.data();
     for (int r = 0; r < m; ++r)
       for (int q = 0; q < m; ++q) {
-        lattice.inside_row(x0, y0 + q, z0 + r, m, work.flags.data());
+        lattice.inside_row(x0, y0 + q, z0 + r, m, work.flags.data(), nodes_in_box);
         long row = 0, row_lower = 0, row_upper = 0;
         for (int s = 0; s < m; ++s) {
           const int f = work.flags[s];
