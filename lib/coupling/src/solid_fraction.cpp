@@ -60,11 +60,19 @@ void SolidFractionOptions::check() const { options().check(*this, "coupling.soli
 namespace {
 
 // Sub-lattice nodes held in one cache before the fill falls back to one cell at a time (8 bytes
-// each: 32 MiB).
+// each for φ, 1 for a sign: at most 32 MiB).
 constexpr std::size_t kMaxLatticeNodes = std::size_t(1) << 22;
 // The uniform-cell test compares φ with a bound measured on float samples: a relative margin
 // keeps rounding in the interpolation from ever turning a partial cell into a uniform one.
 constexpr double kBoundMargin = 1.0 + 1e-6;
+// The uniform-cell test on the samples around a cell (settled_by_samples) widens the box of the
+// cell's corners in the body frame by this many level-set cells: far more than the rounding of
+// the body coordinates of the nodes inside the cell (~1e-12 cells), so that every node lies in it.
+constexpr double kRegionMargin = 1e-6;
+// A sample below −kDeepMargin × (the shape's largest |φ|) is "deep": the trilinear interpolant of
+// eight deep samples is negative through rounding too (the rounding of its three stages of
+// interpolation stays below 1e-14 of the largest |φ| of the eight).
+constexpr double kDeepMargin = 1e-9;
 
 void check_grid(const cfd::Grid& g) {
   for (int a = 0; a < 3; ++a) {
@@ -107,9 +115,12 @@ Placement place(const dem::Shape& shape, const dem::Grain& grain, long index) {
 
 // φ on the sub-lattice of the fluid grid: node (g_x, g_y, g_z) sits at lo + (h/n)·g. Positions come
 // from the global integer indices alone, so a value is the same bits whichever cell asks for it.
+// With signs only (the corner-count rule, on samples already checked to be finite) the cache holds
+// one byte per node (0: not yet evaluated, 1: φ ≥ 0, 2: φ < 0); otherwise φ itself.
 class Lattice {
  public:
-  Lattice(const Placement& p, const cfd::Grid& grid, int n) : p_(p), n_(n) {
+  Lattice(const Placement& p, const cfd::Grid& grid, int n, bool signs_only)
+      : p_(p), n_(n), signs_only_(signs_only), lower_(p.phi->lower()), upper_(p.phi->upper()) {
     for (int a = 0; a < 3; ++a) {
       lo_[a] = grid.lo[a];
       sub_[a] = grid.spacing(a) / n;
@@ -121,69 +132,172 @@ class Lattice {
       base_[a] = static_cast<long>(first[a]) * n_;
       dims_[a] = static_cast<long>(count[a]) * n_ + 1;
     }
-    values_.assign(static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]), kUnset);
+    const auto size = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]);
+    if (signs_only_) signs_.assign(size, 0);
+    else values_.assign(size, kUnset);
   }
   Eigen::Vector3d body(long gx, long gy, long gz) const {
     const Eigen::Vector3d x(lo_[0] + sub_[0] * gx, lo_[1] + sub_[1] * gy, lo_[2] + sub_[2] * gz);
     return p_.to_body * (x - p_.centre);
   }
-  // With signs only (the corner-count rule, on samples already checked to be finite), a node in
-  // the level set's box is −1 or +1 by the contact's own query, whose coarse map settles most
-  // outside points without interpolating: the sign is that of value() (the same interpolation,
-  // and a cell whose corners are all ≥ 0 interpolates to ≥ 0).
-  void set_signs_only(bool on) { signs_only_ = on; }
-  double value(long gx, long gy, long gz) {
-    double& v = values_[static_cast<std::size_t>(((gz - base_[2]) * dims_[1] + (gy - base_[1])) * dims_[0] + (gx - base_[0]))];
-    if (std::isnan(v)) {
-      const Eigen::Vector3d b = body(gx, gy, gz);
-      if (signs_only_ && p_.phi->contains(b)) {
-        double phi = 0;
-        Eigen::Vector3d gradient;
-        v = p_.phi->inside_query(b, phi, gradient) ? -1.0 : 1.0;
-        return v;
-      }
-      v = p_.phi->value(b);
-      if (!std::isfinite(v)) {
-        const Eigen::Vector3d x(lo_[0] + sub_[0] * gx, lo_[1] + sub_[1] * gy, lo_[2] + sub_[2] * gz);
-        throw NumericalError(cat("coupling: ", grain_label(p_), ": φ is ", v, " at (", x.transpose(),
-                                 ") m (not finite): its level set holds non-finite values"));
-      }
+  // The inside flags (1 where φ < 0, else 0) of the `count` nodes gx … gx + count − 1 of row
+  // (gy, gz), into `inside`: from value() unless signs only. With signs only, a node in the level
+  // set's box takes the sign of the contact's query (levelset::Grid::inside_query, here through
+  // its inline halves locate_and_prefetch and interpolate: the same operations), whose coarse map
+  // settles most outside points without interpolating; its sign is that of value() (the same
+  // interpolation, and a cell whose corners are all ≥ 0 interpolates to ≥ 0). A node beyond the
+  // box takes the sign of value(). in_box: the caller knows every node of the row to lie in the
+  // level set's box (the test is then skipped: it would pass).
+  void inside_row(long gx, long gy, long gz, int count, int* inside, bool in_box) {
+    if (!signs_only_) {
+      for (int m = 0; m < count; ++m) inside[m] = value(gx + m, gy, gz) < 0 ? 1 : 0;
+      return;
     }
+    std::uint8_t* s = &signs_[index(gx, gy, gz)];
+    const double y = lo_[1] + sub_[1] * gy, z = lo_[2] + sub_[2] * gz;  // body()'s, once per row
+    for (int m = 0; m < count; ++m) {
+      if (!s[m]) {
+        const Eigen::Vector3d b = p_.to_body * (Eigen::Vector3d(lo_[0] + sub_[0] * (gx + m), y, z) - p_.centre);
+        bool in;
+        // levelset::Grid::contains, without branches.
+        if (in_box || ((b[0] >= lower_[0]) & (b[1] >= lower_[1]) & (b[2] >= lower_[2]) & (b[0] <= upper_[0]) &
+                       (b[1] <= upper_[1]) & (b[2] <= upper_[2]))) {
+          const levelset::Grid::Cell cell = p_.phi->locate_and_prefetch(b);
+          double phi = 0;
+          Eigen::Vector3d gradient;
+          in = cell.offset >= 0 && p_.phi->interpolate(cell, phi, gradient);
+        } else {
+          in = checked_value(b, gx + m, gy, gz) < 0;
+        }
+        s[m] = in ? 2 : 1;
+      }
+      inside[m] = s[m] >> 1;
+    }
+  }
+  // φ at a node (not with signs only).
+  double value(long gx, long gy, long gz) {
+    double& v = values_[index(gx, gy, gz)];
+    if (std::isnan(v)) v = checked_value(body(gx, gy, gz), gx, gy, gz);
     return v;
   }
 
  private:
   static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  std::size_t index(long gx, long gy, long gz) const {
+    return static_cast<std::size_t>(((gz - base_[2]) * dims_[1] + (gy - base_[1])) * dims_[0] + (gx - base_[0]));
+  }
+  double checked_value(const Eigen::Vector3d& b, long gx, long gy, long gz) const {
+    const double v = p_.phi->value(b);
+    if (!std::isfinite(v)) {
+      const Eigen::Vector3d x(lo_[0] + sub_[0] * gx, lo_[1] + sub_[1] * gy, lo_[2] + sub_[2] * gz);
+      throw NumericalError(cat("coupling: ", grain_label(p_), ": φ is ", v, " at (", x.transpose(),
+                               ") m (not finite): its level set holds non-finite values"));
+    }
+    return v;
+  }
   const Placement& p_;
   int n_;
+  bool signs_only_;
+  Eigen::Vector3d lower_, upper_;  // the level set's box
   std::array<double, 3> lo_{}, sub_{};
   std::array<long, 3> base_{}, dims_{};
   std::vector<double> values_;
-  bool signs_only_ = false;
+  std::vector<std::uint8_t> signs_;
 };
 
 // Scratch of evaluate_cell, kept across the cells of one grain.
 struct CellWork {
   std::vector<double> inside, magnitude, x, xy;
+  // Corner count: one row of inside flags, and per node index along an axis the number of
+  // sub-cubes of the whole cell (`all`), of its lower half (`lower`) and of its upper half
+  // (`upper`) along that axis that have the node as a corner.
+  std::vector<int> flags, all, lower, upper;
+  void weights(int n) {
+    if (static_cast<int>(all.size()) == n + 1) return;
+    flags.assign(n + 1, 0);
+    all.assign(n + 1, 0);
+    lower.assign(n + 1, 0);
+    upper.assign(n + 1, 0);
+    for (int s = 0; s <= n; ++s)
+      for (int c : {s - 1, s}) {
+        if (c < 0 || c >= n) continue;
+        ++all[s];
+        ++(c < n / 2 ? lower : upper)[s];
+      }
+  }
 };
 
-// The fraction of cell c; `bound` = |L| of the shape for the uniform-cell test, < 0 for none.
+// What the shortcut for provably uniform cells knows of a shape.
+struct Uniform {
+  double bound = -1;  // |L| (m of φ per m); < 0: no shortcut
+  double deep = 0;    // m: kDeepMargin × the shape's largest |φ|
+};
+
+// Whether the level set's samples around a cell settle it, from the body coordinates of its eight
+// corners: 0 (empty) when no sample of the level-set cells that the corners' box (widened by
+// kRegionMargin) meets is negative; 1 (solid) when that box lies in the level set's box and every
+// such sample is below −deep; −1 otherwise. Every node of the cell lies in the widened box, so the
+// query at it interpolates in one of those level-set cells (at the nearest point of the box, for
+// value() beyond it). Empty: a cell with no negative corner interpolates to ≥ 0 (its bit in the
+// coarse map is clear for inside_query, and value() adds a distance ≥ 0 beyond the box), so every
+// node counts as outside, by either rule. Solid: eight deep corners interpolate to < 0, so every
+// node counts as inside, the corner count is 8 everywhere and the weighted rule's Σ max(−φ, 0) and
+// Σ |φ| are the same sums: both give exactly 1, and 0.5 for each half, as the sub-cubes would.
+// `within`: whether the widened box lies in the level set's box (then so does every node).
+int settled_by_samples(const levelset::Grid& phi, const Eigen::Vector3d (&corners)[8], double deep, bool& within) {
+  const auto& d = phi.dims();
+  const double inv = 1.0 / phi.spacing();
+  int first[3], last[3];
+  within = true;
+  for (int a = 0; a < 3; ++a) {
+    double lo = corners[0][a], hi = lo;
+    for (int c = 1; c < 8; ++c) {
+      lo = std::min(lo, corners[c][a]);
+      hi = std::max(hi, corners[c][a]);
+    }
+    const double glo = (lo - phi.origin()[a]) * inv - kRegionMargin, ghi = (hi - phi.origin()[a]) * inv + kRegionMargin;
+    within = within && glo >= 0 && ghi <= d[a] - 1;
+    // The level-set cells as levelset::Grid locates a point: clamped into 0 … d − 2.
+    const double top = d[a] - 2;
+    first[a] = static_cast<int>(std::clamp(std::floor(glo), 0.0, top));
+    last[a] = static_cast<int>(std::clamp(std::floor(ghi), 0.0, top)) + 1;  // their last node
+  }
+  const float* v = phi.values().data();
+  const std::size_t sy = static_cast<std::size_t>(d[0]), sz = sy * d[1];
+  bool negative = false, shallow = !within;
+  for (int k = first[2]; k <= last[2]; ++k)
+    for (int j = first[1]; j <= last[1]; ++j) {
+      const float* row = v + k * sz + j * sy;
+      for (int i = first[0]; i <= last[0]; ++i) {
+        const double sample = row[i];
+        negative = negative || sample < 0;
+        shallow = shallow || !(sample < -deep);
+        if (negative && shallow) return -1;
+      }
+    }
+  return negative ? 1 : 0;
+}
+
+// The fraction of cell c, with the shortcut for provably uniform cells when u.bound ≥ 0.
 CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o, const Placement& p, Lattice& lattice,
-                           const std::array<int, 3>& c, double bound, CellWork& work) {
+                           const std::array<int, 3>& c, const Uniform& u, CellWork& work) {
   const int n = o.subdivisions, half = n / 2;
   const long x0 = static_cast<long>(c[0]) * n, y0 = static_cast<long>(c[1]) * n, z0 = static_cast<long>(c[2]) * n;
   CellFraction out;
   out.cell = c;
-  if (bound >= 0) {
+  bool nodes_in_box = false;  // every node of the cell lies in the level set's box (known)
+  if (u.bound >= 0) {
     bool in_box = true;
     const Eigen::Vector3d lo = p.phi->lower(), hi = p.phi->upper();
-    for (int corner = 0; corner < 8 && in_box; ++corner) {
-      const Eigen::Vector3d b = lattice.body(x0 + (corner & 1) * n, y0 + ((corner >> 1) & 1) * n, z0 + ((corner >> 2) & 1) * n);
-      in_box = (b.array() >= lo.array()).all() && (b.array() <= hi.array()).all();
+    Eigen::Vector3d corners[8];
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d& b = corners[corner] =
+          lattice.body(x0 + (corner & 1) * n, y0 + ((corner >> 1) & 1) * n, z0 + ((corner >> 2) & 1) * n);
+      in_box = in_box && (b.array() >= lo.array()).all() && (b.array() <= hi.array()).all();
     }
     if (in_box) {
       const auto h = grid.spacing();
-      const double reach = kBoundMargin * bound * 0.5 * std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+      const double reach = kBoundMargin * u.bound * 0.5 * std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
       // φ itself (the lattice may hold signs only); the corners lie in the box, so the centre does.
       const double centre = p.phi->value(lattice.body(x0 + half, y0 + half, z0 + half));
       if (centre >= reach) return out;  // φ ≥ 0 in the whole cell: empty
@@ -193,24 +307,61 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
         return out;
       }
     }
+    const int settled = settled_by_samples(*p.phi, corners, u.deep, nodes_in_box);
+    if (settled == 0) return out;
+    if (settled == 1) {
+      out.fraction = 1.0;
+      for (auto& hh : out.half) hh = {0.5, 0.5};
+      return out;
+    }
   }
-  // The corners into `work`, then each sub-cube's sums over its eight corners, separably (pairs
-  // along x, then y, then z). Corner-count: `inside` holds 0/1 flags, whose sums are exact.
-  const bool count_rule = o.rule == CornerRule::kCornerCount;
   const int m = n + 1;
+  if (o.rule == CornerRule::kCornerCount) {
+    // A sub-cube's fraction is (inside corners)/8, so every sum below is a whole number of
+    // corners: counted as integers, node by node with the number of sub-cubes (of the cell, of
+    // each half) that share the node, the totals are exactly the double sums over sub-cubes.
+    work.weights(n);
+    long total = 0, halves[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+    const int* w = work.all.data();
+    const int* lower = work.lower.data();
+    const int* upper = work.upper.data();
+    for (int r = 0; r < m; ++r)
+      for (int q = 0; q < m; ++q) {
+        lattice.inside_row(x0, y0 + q, z0 + r, m, work.flags.data(), nodes_in_box);
+        long row = 0, row_lower = 0, row_upper = 0;
+        for (int s = 0; s < m; ++s) {
+          const int f = work.flags[s];
+          row += f * w[s];
+          row_lower += f * lower[s];
+          row_upper += f * upper[s];
+        }
+        const long wqr = static_cast<long>(w[q]) * w[r];
+        total += wqr * row;
+        halves[0][0] += wqr * row_lower;
+        halves[0][1] += wqr * row_upper;
+        halves[1][0] += static_cast<long>(lower[q]) * w[r] * row;
+        halves[1][1] += static_cast<long>(upper[q]) * w[r] * row;
+        halves[2][0] += static_cast<long>(w[q]) * lower[r] * row;
+        halves[2][1] += static_cast<long>(w[q]) * upper[r] * row;
+      }
+    // Divisions, not products with 1/n³, so that a full cell gives exactly 1 and its halves 0.5.
+    const double norm = 8.0 * n * n * n;
+    out.fraction = std::min(1.0, static_cast<double>(total) / norm);
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) out.half[a][side] = std::min(0.5, static_cast<double>(halves[a][side]) / norm);
+    return out;
+  }
+  // Level-set weighted: the corners into `work`, then each sub-cube's sums over its eight
+  // corners, separably (pairs along x, then y, then z).
   work.inside.resize(static_cast<std::size_t>(m) * m * m);
-  if (!count_rule) work.magnitude.resize(work.inside.size());
+  work.magnitude.resize(work.inside.size());
   for (int r = 0; r < m; ++r)
     for (int q = 0; q < m; ++q)
       for (int s = 0; s < m; ++s) {
         const double v = lattice.value(x0 + s, y0 + q, z0 + r);
         const std::size_t i = (static_cast<std::size_t>(r) * m + q) * m + s;
-        if (count_rule) {
-          work.inside[i] = v < 0 ? 1.0 : 0.0;
-        } else {
-          work.inside[i] = v < 0 ? -v : 0.0;
-          work.magnitude[i] = std::fabs(v);
-        }
+        work.inside[i] = v < 0 ? -v : 0.0;
+        work.magnitude[i] = std::fabs(v);
       }
   auto sum_corners = [&](std::vector<double>& v, std::vector<double>& x, std::vector<double>& xy) {
     x.resize(static_cast<std::size_t>(m) * m * n);
@@ -236,22 +387,20 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
         }
   };
   sum_corners(work.inside, work.x, work.xy);
-  if (!count_rule) sum_corners(work.magnitude, work.x, work.xy);
+  sum_corners(work.magnitude, work.x, work.xy);
   double total = 0;
   double halves[3][2] = {{0, 0}, {0, 0}, {0, 0}};
   for (int r = 0; r < n; ++r)
     for (int q = 0; q < n; ++q)
       for (int s = 0; s < n; ++s) {
         const std::size_t i = (static_cast<std::size_t>(r) * n + q) * n + s;
-        double f = work.inside[i];  // corner count: inside corners (0 … 8)
-        if (!count_rule) f = work.magnitude[i] > 0 ? f / work.magnitude[i] : 0.0;
+        const double f = work.magnitude[i] > 0 ? work.inside[i] / work.magnitude[i] : 0.0;
         total += f;
         halves[0][s >= half] += f;
         halves[1][q >= half] += f;
         halves[2][r >= half] += f;
       }
-  // Divisions, not products with 1/n³, so that a full cell gives exactly 1 and its halves 0.5.
-  const double norm = (count_rule ? 8.0 : 1.0) * n * n * n;
+  const double norm = 1.0 * n * n * n;
   out.fraction = std::min(1.0, total / norm);
   for (int a = 0; a < 3; ++a)
     for (int side = 0; side < 2; ++side) out.half[a][side] = std::min(0.5, halves[a][side] / norm);
@@ -259,11 +408,13 @@ CellFraction evaluate_cell(const cfd::Grid& grid, const SolidFractionOptions& o,
 }
 
 // |L| of a shape's samples: per body axis the largest |Δφ| between neighbouring nodes over the
-// spacing, combined as a vector norm (the bound on |∇φ| of the trilinear interpolant).
-double gradient_bound(const dem::Shape& shape) {
+// spacing, combined as a vector norm (the bound on |∇φ| of the trilinear interpolant); and the
+// largest |φ| of the samples, into `largest`.
+double gradient_bound(const dem::Shape& shape, double& largest) {
   const levelset::Grid& g = shape.phi;
   const auto d = g.dims();
   double l[3] = {0, 0, 0};
+  largest = 0;
   for (int k = 0; k < d[2]; ++k)
     for (int j = 0; j < d[1]; ++j)
       for (int i = 0; i < d[0]; ++i) {
@@ -271,6 +422,7 @@ double gradient_bound(const dem::Shape& shape) {
         if (!std::isfinite(v))
           throw NumericalError(cat("coupling: shape '", shape.name, "': φ is ", v, " at node (", i, ", ", j, ", ", k,
                                    ") of its level set (not finite)"));
+        largest = std::max(largest, std::fabs(v));
         if (i + 1 < d[0]) l[0] = std::max(l[0], std::fabs(g.at(i + 1, j, k) - v));
         if (j + 1 < d[1]) l[1] = std::max(l[1], std::fabs(g.at(i, j + 1, k) - v));
         if (k + 1 < d[2]) l[2] = std::max(l[2], std::fabs(g.at(i, j, k + 1) - v));
@@ -299,7 +451,7 @@ int cell_of(const cfd::Grid& grid, int a, double x) {
 }
 
 GrainCoverage fill_grain(const cfd::Grid& grid, const SolidFractionOptions& o, const dem::Shape& shape,
-                         const Placement& p, double bound) {
+                         const Placement& p, const Uniform& uniform) {
   GrainCoverage out;
   const Eigen::Vector3d& c = p.centre;
   for (int a = 0; a < 3; ++a)
@@ -328,8 +480,7 @@ GrainCoverage fill_grain(const cfd::Grid& grid, const SolidFractionOptions& o, c
     return true;
   };
   const int n = o.subdivisions;
-  Lattice lattice(p, grid, n);
-  lattice.set_signs_only(o.rule == CornerRule::kCornerCount);
+  Lattice lattice(p, grid, n, o.rule == CornerRule::kCornerCount);
   const std::size_t nodes = static_cast<std::size_t>(count[0] * n + 1) * (count[1] * n + 1) * (count[2] * n + 1);
   const bool shared = nodes <= kMaxLatticeNodes;
   if (shared) lattice.cover(box_lo, count);
@@ -372,7 +523,7 @@ GrainCoverage fill_grain(const cfd::Grid& grid, const SolidFractionOptions& o, c
     if (o.record_examined) out.examined_cells.push_back(q);
     if (o.skip_uniform_cells && beyond(q)) continue;  // no solid lies beyond the bounding sphere
     if (!shared) lattice.cover(q, {1, 1, 1});
-    CellFraction f = evaluate_cell(grid, o, p, lattice, q, bound, work);
+    CellFraction f = evaluate_cell(grid, o, p, lattice, q, uniform, work);
     if (!(f.fraction > 0)) continue;
     for (int a = 0; a < 3; ++a)
       if (q[a] < ball_lo[a] || q[a] > ball_hi[a])
@@ -434,10 +585,10 @@ CellFraction cell_solid_fraction(const dem::Shape& shape, const dem::Grain& grai
       throw ConfigError(cat("coupling: cell (", cell[0], ", ", cell[1], ", ", cell[2], ") is outside the fluid grid of ",
                             grid.cells[0], " x ", grid.cells[1], " x ", grid.cells[2], " cells"));
   const Placement p = place(shape, grain, -1);
-  Lattice lattice(p, grid, options.subdivisions);
+  Lattice lattice(p, grid, options.subdivisions, false);
   lattice.cover(cell, {1, 1, 1});
   CellWork work;
-  return evaluate_cell(grid, options, p, lattice, cell, -1.0, work);
+  return evaluate_cell(grid, options, p, lattice, cell, Uniform{}, work);
 }
 
 SolidCoverage::SolidCoverage(const cfd::Grid& grid, SolidFractionOptions options)
@@ -515,7 +666,9 @@ void SolidCoverage::update(const dem::System& system) {
         if (b.data == phi.values().data() && b.size == phi.values().size() && b.spacing == phi.spacing() &&
             b.origin == phi.origin() && b.fingerprint == print)
           continue;
-        b.gradient_bound = gradient_bound(system.shapes[s]);
+        double largest = 0;
+        b.gradient_bound = gradient_bound(system.shapes[s], largest);
+        b.deep = kDeepMargin * largest;
         b.data = phi.values().data();
         b.size = phi.values().size();
         b.spacing = phi.spacing();
@@ -568,8 +721,10 @@ void SolidCoverage::update(const dem::System& system) {
       const dem::Grain& grain = system.grains[g];
       const dem::Shape& shape = system.shapes[grain.shape];
       const Placement p = place(shape, grain, static_cast<long>(g));
-      const double bound = options_.skip_uniform_cells ? shape_bounds_[grain.shape].gradient_bound : -1.0;
-      grains_[g] = fill_grain(grid_, options_, shape, p, bound);
+      Uniform uniform;
+      if (options_.skip_uniform_cells)
+        uniform = Uniform{shape_bounds_[grain.shape].gradient_bound, shape_bounds_[grain.shape].deep};
+      grains_[g] = fill_grain(grid_, options_, shape, p, uniform);
       computed_at_[g] = Pose{grain.shape, grain.position, grain.orientation};
     }
   });
