@@ -53,29 +53,12 @@ bool Grid::inside_query(const Eigen::Vector3d& p, double& phi, Eigen::Vector3d& 
 }
 
 double Grid::value_and_gradient(const Eigen::Vector3d& p, Eigen::Vector3d& grad) const {
-  const Eigen::Vector3d g = (p - origin_) * inv_h_;
   int i, j, k;
-  double tx, ty, tz;
-  locate_axis(g.x(), dims_[0], i, tx);
-  locate_axis(g.y(), dims_[1], j, ty);
-  locate_axis(g.z(), dims_[2], k, tz);
-  const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
-  const float* c = &values_[k * sz + j * sy + i];
-  const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
-  const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
-  // Interpolate along x, then y, then z.
-  const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);
-  const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
-  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
-  double v = c0 + tz * (c1 - c0);
-  const double dx0 = (c100 - c000) + ty * ((c110 - c010) - (c100 - c000));
-  const double dx1 = (c101 - c001) + ty * ((c111 - c011) - (c101 - c001));
-  const double dy0 = c10 - c00, dy1 = c11 - c01;
-  grad = Eigen::Vector3d(dx0 + tz * (dx1 - dx0), dy0 + tz * (dy1 - dy0), c1 - c0) * inv_h_;
+  double t[3];
+  locate(p, i, j, k, t);
+  double v = blend<Gradient::kAlways>(offset_of(i, j, k), t, grad);
   // Outside the box: add the distance to the box (the clamped point is the nearest one).
-  const Eigen::Vector3d lo = origin_, hi = upper();
-  const Eigen::Vector3d q = p.cwiseMax(lo).cwiseMin(hi);
-  const double outside = (p - q).norm();
+  const double outside = outside_distance(p);
   if (outside > 0) {
     v += outside;
     grad.setZero();

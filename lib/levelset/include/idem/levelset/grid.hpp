@@ -96,6 +96,24 @@ class Grid {
       t = g - i;
     }
   }
+  // The cell holding p, clamped into the grid: its indices and the fractions t along x, y, z.
+  void locate(const Eigen::Vector3d& p, int& i, int& j, int& k, double* t) const {
+    const Eigen::Vector3d g = (p - origin_) * inv_h_;
+    locate_axis(g.x(), dims_[0], i, t[0]);
+    locate_axis(g.y(), dims_[1], j, t[1]);
+    locate_axis(g.z(), dims_[2], k, t[2]);
+  }
+  long offset_of(int i, int j, int k) const {
+    const size_t sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
+    return static_cast<long>(k * sz + j * sy + i);
+  }
+  // The trilinear blend of the cell whose first node is at `offset` (along x, then y, then z):
+  // φ, and its gradient never, when φ < 0, or always. The one copy of the interpolant.
+  enum class Gradient { kNever, kWhenInside, kAlways };
+  template <Gradient kGradient>
+  double blend(long offset, const double* t, Eigen::Vector3d& grad) const;
+  // Distance from p to the grid's box (0 inside).
+  double outside_distance(const Eigen::Vector3d& p) const { return (p - p.cwiseMax(origin_).cwiseMin(upper())).norm(); }
   bool cell_may_be_inside(int i, int j, int k) const {
     const size_t b = (static_cast<size_t>(k) * (dims_[1] - 1) + j) * (dims_[0] - 1) + i;
     return (negative_cells_[b >> 6] >> (b & 63)) & 1u;
@@ -108,21 +126,33 @@ inline Eigen::Vector3d Grid::upper() const {
   return origin_ + h_ * Eigen::Vector3d(dims_[0] - 1, dims_[1] - 1, dims_[2] - 1);
 }
 
+template <Grid::Gradient kGradient>
+inline double Grid::blend(long offset, const double* t, Eigen::Vector3d& grad) const {
+  const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
+  const float* c = &values_[offset];
+  const double tx = t[0], ty = t[1], tz = t[2];
+  const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
+  const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
+  const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);
+  const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
+  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
+  const double phi = c0 + tz * (c1 - c0);
+  if (kGradient == Gradient::kNever || (kGradient == Gradient::kWhenInside && phi >= 0)) return phi;
+  const double dx0 = (c100 - c000) + ty * ((c110 - c010) - (c100 - c000));
+  const double dx1 = (c101 - c001) + ty * ((c111 - c011) - (c101 - c001));
+  const double dy0 = c10 - c00, dy1 = c11 - c01;
+  grad = Eigen::Vector3d(dx0 + tz * (dx1 - dx0), dy0 + tz * (dy1 - dy0), c1 - c0) * inv_h_;
+  return phi;
+}
+
 inline Grid::Cell Grid::locate_and_prefetch(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d g = (p - origin_) * inv_h_;
   int i, j, k;
-  double tx, ty, tz;
-  locate_axis(g.x(), dims_[0], i, tx);
-  locate_axis(g.y(), dims_[1], j, ty);
-  locate_axis(g.z(), dims_[2], k, tz);
   Cell c;
+  locate(p, i, j, k, c.t);
   c.offset = -1;
   if (!cell_may_be_inside(i, j, k)) return c;
+  c.offset = offset_of(i, j, k);
   const size_t sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
-  c.offset = static_cast<long>(k * sz + j * sy + i);
-  c.t[0] = tx;
-  c.t[1] = ty;
-  c.t[2] = tz;
   const float* v = &values_[c.offset];
   __builtin_prefetch(v);
   __builtin_prefetch(v + sy);
@@ -132,41 +162,17 @@ inline Grid::Cell Grid::locate_and_prefetch(const Eigen::Vector3d& p) const {
 }
 
 inline bool Grid::interpolate(const Cell& cell, double& phi, Eigen::Vector3d& grad) const {
-  const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
-  const float* c = &values_[cell.offset];
-  const double tx = cell.t[0], ty = cell.t[1], tz = cell.t[2];
-  const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
-  const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
-  const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);
-  const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
-  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
-  phi = c0 + tz * (c1 - c0);
-  if (phi >= 0) return false;
-  const double dx0 = (c100 - c000) + ty * ((c110 - c010) - (c100 - c000));
-  const double dx1 = (c101 - c001) + ty * ((c111 - c011) - (c101 - c001));
-  const double dy0 = c10 - c00, dy1 = c11 - c01;
-  grad = Eigen::Vector3d(dx0 + tz * (dx1 - dx0), dy0 + tz * (dy1 - dy0), c1 - c0) * inv_h_;
-  return true;
+  phi = blend<Gradient::kWhenInside>(cell.offset, cell.t, grad);
+  return !(phi >= 0);  // true for a NaN φ, as the comparison above always gave
 }
 
 inline double Grid::value(const Eigen::Vector3d& p) const {
-  // value_and_gradient's arithmetic for φ, without the gradient (node lists call this per node).
-  const Eigen::Vector3d g = (p - origin_) * inv_h_;
   int i, j, k;
-  double tx, ty, tz;
-  locate_axis(g.x(), dims_[0], i, tx);
-  locate_axis(g.y(), dims_[1], j, ty);
-  locate_axis(g.z(), dims_[2], k, tz);
-  const size_t sx = 1, sy = dims_[0], sz = static_cast<size_t>(dims_[0]) * dims_[1];
-  const float* c = &values_[k * sz + j * sy + i];
-  const double c000 = c[0], c100 = c[sx], c010 = c[sy], c110 = c[sy + sx];
-  const double c001 = c[sz], c101 = c[sz + sx], c011 = c[sz + sy], c111 = c[sz + sy + sx];
-  const double c00 = c000 + tx * (c100 - c000), c10 = c010 + tx * (c110 - c010);
-  const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
-  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
-  double v = c0 + tz * (c1 - c0);
-  const Eigen::Vector3d q = p.cwiseMax(origin_).cwiseMin(upper());
-  const double outside = (p - q).norm();
+  double t[3];
+  locate(p, i, j, k, t);
+  Eigen::Vector3d unused;
+  double v = blend<Gradient::kNever>(offset_of(i, j, k), t, unused);
+  const double outside = outside_distance(p);
   if (outside > 0) v += outside;
   return v;
 }
