@@ -5,6 +5,7 @@
 #   make -C pipelines dry-sweep   M01..M20 dry collapses (0.45 s each), then analyze
 #   make -C pipelines wet-sweep   M01..M20 dry and wet collapses, then analyze with both side by side
 #   make -C pipelines mpi-sweep   the same runs and analyze over MPI ranks (NP, MPIRUN_FLAGS; issue 8)
+#   make -C pipelines grid-sweep  the runs for every combination of GRID's settings, then analyze
 #   make -C pipelines bench       benchmarks writing CSV files into $(OUT)/bench
 #
 # Variables: SAMPLE (CT slices), VOXEL_SIZE (m), OUT (output folder), MORPHS (e.g. "1 10 20",
@@ -31,7 +32,7 @@ WET_RUNS   := $(foreach i,$(IDS),$(OUT)/runs/$(i)_wet.h5)
 
 empty :=
 space := $(empty) $(empty)
-.PHONY: demo sample labels grains assemblies dry-sweep wet-sweep wet-runs bench clean
+.PHONY: demo sample labels grains assemblies dry-sweep wet-sweep wet-runs bench clean grid-sweep
 .DELETE_ON_ERROR:
 
 # ---------------------------------------------------------------------------------- stages
@@ -87,6 +88,23 @@ mpi-sweep: assemblies
 	  --assemblies $(OUT)/assemblies --morphologies '$(MORPH_LIST)' \
 	  --conditions '[$(subst $(space),$(comma),$(strip $(CONDITIONS)))]' --end-time $(END_TIME) \
 	  --wet-config $(WET_CONFIG) -o $(OUT)
+
+# A sweep over any settings (tools/sweep --grid): every combination of the GRID values crossed
+# with CONDITIONS of MORPHS, over NP ranks as mpi-sweep; each combination's runs in
+# $(OUT)/grid/KEY=V/.../runs, then one analyze into $(OUT)/grid/results with a column per key
+# (runout.csv, fit.csv, dry_vs_wet.csv) and a fit per condition and combination. GRID holds
+# KEY=[V1,V2,...] words (no spaces inside a word), e.g.
+#   make -C pipelines grid-sweep MORPHS="1 10 20" CONDITIONS=dry \
+#     GRID="scene.material.global_damping=[0,5,10,20] simulate.safety=[0.25,0.5]"
+# Finished runs are kept, so a stopped grid sweep resumes.
+GRID ?=
+.PHONY: grid-sweep
+grid-sweep: assemblies
+	@[ -n "$(strip $(GRID))" ] || { echo "grid-sweep: give GRID, e.g. GRID=\"scene.material.global_damping=[0,20]\"" >&2; exit 1; }
+	$(MPIRUN) $(MPIRUN_FLAGS) -n $(NP) $(BIN)/sweep -c $(CONFIG) --threads $(MPI_THREADS) \
+	  --assemblies $(OUT)/assemblies --morphologies '$(MORPH_LIST)' \
+	  --conditions '[$(subst $(space),$(comma),$(strip $(CONDITIONS)))]' --end-time $(END_TIME) \
+	  --wet-config $(WET_CONFIG) $(foreach g,$(GRID),--grid '$(g)') -o $(OUT)/grid
 
 # -------------------------------------------------------------------------------------- demo
 # The sample is regenerated from its recorded seed and compared with the shipped copy; then the

@@ -55,12 +55,13 @@ idem_cli_test(fluid_xdmf)
 idem_cli_test(simulate_wet)
 idem_unit_test(test_sweep SOURCES unit/sweep/test_sweep.cpp DEPENDS idem::sweep)
 idem_cli_test(sweep_mpi LABELS mpi TIMEOUT 600)
+idem_cli_test(sweep_grid LABELS mpi TIMEOUT 600)
 idem_cli_test(simulate_mpi LABELS mpi TIMEOUT 600)
 idem_cli_test(simulate_mpi_wet LABELS mpi TIMEOUT 600)
 # Each runs `mpirun -n 2`: two busy ranks. Declared as two processors, so that `ctest -j2` runs
 # nothing beside them (oversubscribed, a 2-rank run took 2.5 times as long as alone: cli.simulate_mpi
 # went from about 6 min alone past its 600 s timeout beside the other tests).
-set_tests_properties(cli.sweep_mpi cli.simulate_mpi cli.simulate_mpi_wet PROPERTIES PROCESSORS 2)
+set_tests_properties(cli.sweep_mpi cli.sweep_grid cli.simulate_mpi cli.simulate_mpi_wet PROPERTIES PROCESSORS 2)
 # The distributed Poisson solver on 2 ranks (its own main initialises MPI).
 add_executable(test_poisson_mpi unit/cfd/test_poisson_mpi.cpp)
 target_link_libraries(test_poisson_mpi PRIVATE idem::cfd MPI::MPI_C GTest::gtest)

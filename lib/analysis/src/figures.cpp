@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "idem/core/strings.hpp"
 #include "plot.hpp"
@@ -242,26 +243,72 @@ void energy(const std::filesystem::path& png, const std::string& condition, cons
 }
 
 namespace {
-// One condition's runs as markers against their sphericity (value(run) on y), named beside the
+// The groups of `runs` (RunSummary::group) in order of appearance, each with its condition and
+// colour: the condition's colour when each condition has one group, else one colour per group.
+struct Series {
+  std::string group, condition;
+  std::string label;  // the group without the key=value parts every group shares
+  int color = 0;
+};
+std::vector<Series> series_of(const std::vector<RunSummary>& runs) {
+  std::vector<Series> out;
+  std::vector<std::string> conditions;
+  for (const auto& r : runs) {
+    const std::string g = r.group.empty() ? r.condition : r.group;
+    if (std::none_of(out.begin(), out.end(), [&](const Series& s) { return s.group == g; })) out.push_back({g, r.condition, "", 0});
+    if (std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end()) conditions.push_back(r.condition);
+  }
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i].color = out.size() == conditions.size() ? condition_color(out[i].condition) : plot::series_color(i);
+  std::vector<std::vector<std::string>> parts;
+  for (const Series& g : out) {
+    parts.emplace_back();
+    for (std::string_view rest = g.group;;) {
+      const size_t comma = rest.find(", ");
+      parts.back().emplace_back(rest.substr(0, comma));
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 2);
+    }
+  }
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i].label = parts[i][0];
+    for (size_t k = 1; k < parts[i].size(); ++k) {
+      const bool shared = std::all_of(parts.begin(), parts.end(), [&](const std::vector<std::string>& p) {
+        return std::find(p.begin(), p.end(), parts[i][k]) != p.end();
+      });
+      if (!shared) out[i].label += ", " + parts[i][k];
+    }
+  }
+  return out;
+}
+bool in_group(const RunSummary& r, const Series& s) { return (r.group.empty() ? r.condition : r.group) == s.group; }
+
+// One group's runs as markers against their sphericity (value(run) on y), named beside the
 // points when `label_points`, with their legend entry; the panel `p` is the current one.
 template <class Value>
-void condition_markers(plot::Figure& fig, const plot::Panel& p, const std::vector<RunSummary>& runs,
-                       const std::string& cond, Value value, bool label_points,
-                       std::vector<plot::LegendEntry>& legend) {
+void group_markers(plot::Figure& fig, const plot::Panel& p, const std::vector<RunSummary>& runs, const Series& g,
+                   Value value, bool label_points, std::vector<plot::LegendEntry>& legend) {
   std::vector<double> x, y;
   std::vector<std::string> names;
   for (const auto& r : runs)
-    if (r.condition == cond && std::isfinite(r.mean_sphericity)) {
+    if (in_group(r, g) && std::isfinite(r.mean_sphericity)) {
       x.push_back(r.mean_sphericity);
       y.push_back(value(r));
       names.push_back(short_name(r));
     }
-  fig.markers(x, y, condition_color(cond), condition_shape(cond));
+  fig.markers(x, y, g.color, condition_shape(g.condition));
   if (label_points)
     for (size_t i = 0; i < x.size(); ++i)
       fig.text(x[i] + 0.012 * (p.x.hi - p.x.lo), y[i] - 0.015 * (p.y.hi - p.y.lo), names[i], 0.0, 0.65);
-  legend.push_back({cat(cond, " runs"), condition_color(cond), false, 1, condition_symbol(cond)});
+  legend.push_back({cat(g.label, " runs"), g.color, false, 1, condition_symbol(g.condition)});
 }
+
+// The paper's fits at t = 0.45 s (its fig. 11): x_disp = β e^{α S}.
+struct PaperLaw {
+  const char* condition;
+  double alpha, beta;
+};
+constexpr PaperLaw kPaperLaws[] = {{"dry", 7.0649, 0.0117}, {"wet", 2.6209, 0.5968}};
 }  // namespace
 
 void displacement(const std::filesystem::path& png, const std::vector<RunSummary>& runs,
@@ -275,25 +322,38 @@ void displacement(const std::filesystem::path& png, const std::vector<RunSummary
     }
   if (ss.empty()) return;
   const plot::Range sr = plot::padded_range(ss, 0.08);
-  // Fit curves over the sphericities of their condition.
+  const std::vector<Series> series = series_of(runs);
+  // Fit curves over the sphericities of their group.
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> curve;
-  for (const auto& [cond, fit] : fits) {
-    if (!fit.ok) continue;
+  for (const auto& g : series) {
+    auto it = fits.find(g.group);
+    if (it == fits.end() || !it->second.ok) continue;
     std::vector<double> cs;
     for (const auto& r : runs)
-      if (r.condition == cond && std::isfinite(r.mean_sphericity)) cs.push_back(r.mean_sphericity);
+      if (in_group(r, g) && std::isfinite(r.mean_sphericity)) cs.push_back(r.mean_sphericity);
     const plot::Range cr = plot::padded_range(cs, 0.05);
-    auto& [cx, cy] = curve[cond];
+    auto& [cx, cy] = curve[g.group];
     for (int k = 0; k <= 100; ++k) {
       const double s = cr.lo + (cr.hi - cr.lo) * k / 100.0;
       cx.push_back(s);
-      cy.push_back(fit.beta * std::exp(fit.alpha * s));
+      cy.push_back(it->second.beta * std::exp(it->second.alpha * s));
       xs.push_back(cy.back());
     }
   }
-  std::vector<std::string> conditions;
-  for (const auto& r : runs)
-    if (std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end()) conditions.push_back(r.condition);
+  // The paper's law of each condition present, over the same sphericities, for comparison.
+  std::vector<const PaperLaw*> laws;
+  std::map<const PaperLaw*, std::pair<std::vector<double>, std::vector<double>>> law_curve;
+  for (const PaperLaw& law : kPaperLaws) {
+    if (std::none_of(series.begin(), series.end(), [&](const Series& g) { return g.condition == law.condition; }))
+      continue;
+    laws.push_back(&law);
+    auto& [lx, ly] = law_curve[&law];
+    for (int k = 0; k <= 100; ++k) {
+      const double s = sr.lo + (sr.hi - sr.lo) * k / 100.0;
+      lx.push_back(s);
+      ly.push_back(law.beta * std::exp(law.alpha * s));
+    }
+  }
   const bool label_points = ss.size() <= 10;
   plot::Figure fig(png, kWidth, kHeight);
   fig.page_title("Mean grain displacement against sphericity (fig. 11)");
@@ -306,29 +366,42 @@ void displacement(const std::filesystem::path& png, const std::vector<RunSummary
     p.x = sr;
     p.y = plot::padded_range(panel == 0 ? xs : zs, 0.1, true);
     // Room above the data for the legend: about 9 % of the panel per entry.
-    const double entries = static_cast<double>(conditions.size() * (panel == 0 ? 2 : 1));
+    const double entries = static_cast<double>(series.size() * (panel == 0 ? 2 : 1) + (panel == 0 ? laws.size() : 0));
     p.y.hi += 0.1 * entries * (p.y.hi - p.y.lo);
     p.xlabel = "mean sphericity S (Krumbein)";
     p.ylabel = panel == 0 ? "x#ddisp#u = mean(x − x#d0#u)/d" : "z#ddisp#u = mean(z#d0#u − z)/d";
     p.title = panel == 0 ? "horizontal displacement and the fit x#ddisp#u = β e#uαS#d" : "vertical displacement (drop)";
     fig.panel(p);
     std::vector<plot::LegendEntry> legend;
-    for (const auto& cond : conditions) {
-      const int color = condition_color(cond);
-      condition_markers(fig, p, runs, cond, [&](const RunSummary& r) { return panel == 0 ? r.x_disp : r.z_disp; },
-                        label_points, legend);
+    for (const auto& g : series) {
+      group_markers(fig, p, runs, g, [&](const RunSummary& r) { return panel == 0 ? r.x_disp : r.z_disp; },
+                    label_points, legend);
       if (panel == 0) {
-        auto it = fits.find(cond);
+        auto it = fits.find(g.group);
         if (it != fits.end() && it->second.ok) {
           const auto& f = it->second;
-          fig.line(curve[cond].first, curve[cond].second, color, 2.0, 2);
-          legend.push_back({cat(cond, " fit: β = ", sig(f.beta), ", α = ", sig(f.alpha), ", r² = ", fixed(f.r2, 3)),
-                            color, true, 2, ""});
+          fig.line(curve[g.group].first, curve[g.group].second, g.color, 2.0, 2);
+          legend.push_back({cat(g.label, " fit: β = ", sig(f.beta), ", α = ", sig(f.alpha), ", r² = ", fixed(f.r2, 3)),
+                            g.color, true, 2, ""});
         } else if (it != fits.end()) {
-          legend.push_back({cat(cond, ": no fit (", it->second.why, ")"), color, false, 1, ""});
+          legend.push_back({cat(g.label, ": no fit (", it->second.why, ")"), g.color, false, 1, ""});
         }
       }
     }
+    if (panel == 0)
+      for (const PaperLaw* law : laws) {
+        // Clipped to the panel: the dry law grows as e^{7 S}.
+        std::vector<double> lx, ly;
+        for (size_t k = 0; k < law_curve[law].first.size(); ++k)
+          if (law_curve[law].second[k] <= p.y.hi) {
+            lx.push_back(law_curve[law].first[k]);
+            ly.push_back(law_curve[law].second[k]);
+          }
+        const int style = std::string(law->condition) == "wet" ? 3 : 4;
+        fig.line(lx, ly, plot::kBlack, 1.5, style);
+        legend.push_back({cat("the paper, ", law->condition, ": β = ", sig(law->beta), ", α = ", sig(law->alpha)),
+                          plot::kBlack, true, style, ""});
+      }
     fig.legend(legend, "tl", 0.8);
   }
   fig.finish();
@@ -343,9 +416,7 @@ void energy_max(const std::filesystem::path& png, const std::vector<RunSummary>&
       ez.push_back(r.ez_max);
     }
   if (ss.empty()) return;
-  std::vector<std::string> conditions;
-  for (const auto& r : runs)
-    if (std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end()) conditions.push_back(r.condition);
+  const std::vector<Series> series = series_of(runs);
   plot::Figure fig(png, kWidth, kHeight);
   fig.page_title("Maximum of the mean kinetic energy against sphericity (fig. 12 II)");
   for (int panel = 0; panel < 2; ++panel) {
@@ -356,15 +427,15 @@ void energy_max(const std::filesystem::path& png, const std::vector<RunSummary>&
     p.bottom = panel == 0 ? 0.56 : 0.09;
     p.x = plot::padded_range(ss, 0.08);
     p.y = plot::padded_range(panel == 0 ? ex : ez, 0.1, true);
-    p.y.hi += 0.1 * conditions.size() * (p.y.hi - p.y.lo);  // room for the legend
+    p.y.hi += 0.1 * series.size() * (p.y.hi - p.y.lo);  // room for the legend
     p.xlabel = "mean sphericity S (Krumbein)";
     p.ylabel = panel == 0 ? "E#u x#d#dmax#u/mgd" : "E#u z#d#dmax#u/mgd";
     p.title = panel == 0 ? "horizontal" : "vertical";
     fig.panel(p);
     std::vector<plot::LegendEntry> legend;
-    for (const auto& cond : conditions)
-      condition_markers(fig, p, runs, cond, [&](const RunSummary& r) { return panel == 0 ? r.ex_max : r.ez_max; },
-                        ss.size() <= 10, legend);
+    for (const auto& g : series)
+      group_markers(fig, p, runs, g, [&](const RunSummary& r) { return panel == 0 ? r.ex_max : r.ez_max; },
+                    ss.size() <= 10, legend);
     fig.legend(legend, "tl", 0.8);
   }
   fig.finish();

@@ -63,6 +63,7 @@ RunSummary summarize(const RunData& run, const DepositRule& rule) {
   RunSummary s;
   s.name = run.name;
   s.condition = run.condition;
+  s.group = run.condition;
   s.morphology = run.morphology;
   s.mean_sphericity = run.mean_sphericity;
   s.mean_sphericity_wadell = run.mean_sphericity_wadell;

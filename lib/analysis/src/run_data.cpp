@@ -80,6 +80,8 @@ RunData read_header(const h5::File& file, const std::string& path) {
   r.friction = p.attr_double("friction");
   r.density = p.attr_double("density");
   r.time_step = optional_number(p, "time_step");
+  if (root.has_attr("config")) r.config = root.attr_string("config");
+  if (p.has("overrides")) r.overrides = p.read_strings("overrides");
   const auto g = p.attr_doubles("gravity");
   if (g.size() != 3) throw SchemaError(cat(p.where(), ": attribute 'gravity' has ", g.size(), " values, expected 3"));
   r.gravity = {g[0], g[1], g[2]};

@@ -37,6 +37,8 @@ const config::OptionTable<Material>& Material::options() {
           {"normal_stiffness", &M::normal_stiffness, {"N/m", Range::positive(), "k_n per contact node"}},
           {"shear_stiffness", &M::shear_stiffness, {"N/m", Range::non_negative(), "k_s per contact node"}},
           {"global_damping", &M::global_damping, {"1/s", Range::non_negative(), "global damping gamma"}},
+          {"rotational_damping", &M::rotational_damping,
+           {"1/s", Range::non_negative().or_value(-1), "global damping of the rotation; -1: global_damping"}},
           config::choice("contact_law", &M::law, contact_laws(), {"", {}, "how a contact node's stiffness is set"}),
           {"normal_stiffness_per_area", &M::normal_stiffness_per_area,
            {"N/m^3", Range::non_negative(), "traction law: k_n per unit node area"}},
@@ -328,12 +330,12 @@ void Engine::compute_forces(double dt) {
 
 void Engine::step(double dt) {
   compute_forces(dt);
-  const double gamma = sys_.material.global_damping;
+  const double gamma = sys_.material.global_damping, gamma_r = sys_.material.rotation_damping();
   const std::vector<int>& mine = owned();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, mine.size(), 64), [&](const auto& r) {
     for (size_t k = r.begin(); k < r.end(); ++k) {
       const int i = mine[k];
-      integrate(sys_.grains[i], force_[i], torque_[i], dt, gamma);
+      integrate(sys_.grains[i], force_[i], torque_[i], dt, gamma, gamma_r);
     }
   });
   if (domain_) domain_->update_ghosts(sys_);
@@ -393,7 +395,8 @@ void free_rotation(Grain& g, double dt) {
   g.orientation.normalize();
 }
 
-void integrate(Grain& g, const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double dt, double gamma) {
+void integrate(Grain& g, const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double dt, double gamma,
+               double gamma_r) {
   if (g.fixed) {
     g.velocity.setZero();
     g.body_momentum.setZero();
@@ -405,7 +408,8 @@ void integrate(Grain& g, const Eigen::Vector3d& force, const Eigen::Vector3d& to
   g.position += dt * g.velocity;
   const Eigen::Matrix3d& R = g.rotation;  // current: kept by update_derived()
   Eigen::Vector3d L = R * g.body_momentum;
-  L = (a * L + dt * torque) * b;
+  const double ar = 1.0 - 0.5 * gamma_r * dt, br = 1.0 / (1.0 + 0.5 * gamma_r * dt);
+  L = (ar * L + dt * torque) * br;
   g.body_momentum = R.transpose() * L;
   free_rotation(g, dt);
   g.update_derived();

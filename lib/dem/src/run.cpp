@@ -404,6 +404,7 @@ void Runner::write_into(io::H5mdWriter& w, const RunMetadata& meta) const {
   p.set_attr("normal_stiffness", sys_.material.normal_stiffness);
   p.set_attr("shear_stiffness", sys_.material.shear_stiffness);
   p.set_attr("global_damping", sys_.material.global_damping);
+  p.set_attr("rotational_damping", sys_.material.rotation_damping());
   p.set_attr("gravity", std::vector<double>{sys_.gravity.x(), sys_.gravity.y(), sys_.gravity.z()});
   std::vector<long> shapes;
   std::vector<double> mass, diameter;

@@ -114,6 +114,10 @@ const config::OptionTable<DemScene>& DemScene::options() {
                 {"N/m", Range::non_negative(), "k_s per contact node; auto: k_n/(2(1+nu))"},
                 [](const D& d) { return d.material.normal_stiffness / (2 * (1 + d.poisson_ratio)); }),
       {"global_damping", &D::material, &Material::global_damping, material.spec("global_damping")},
+      stiffness("rotational_damping", &Material::rotational_damping,
+                {"1/s", Range::non_negative(),
+                 "global damping of the rotation; auto: global_damping (one damping on both, as the paper)"},
+                [](const D&) { return -1.0; }),
       config::choice("contact_law", &D::material, &Material::law, contact_laws(), material.spec("contact_law")),
       // auto: from the shapes' mean diameter, in build().
       stiffness("normal_stiffness_per_area", &Material::normal_stiffness_per_area,

@@ -422,6 +422,31 @@ std::string inline_yaml(const YAML::Node& value) {
   return text;
 }
 
+}  // namespace
+
+std::optional<std::string> value_text(const std::string& text, const std::string& key, const std::string& source) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(cat(source, ": the configuration is not YAML: ", e.msg));
+  }
+  for (const std::string& part : split(key, '.')) {
+    if (!node.IsMap()) return std::nullopt;
+    YAML::Node next = node[part];
+    if (!next.IsDefined()) return std::nullopt;
+    node.reset(next);
+  }
+  if (node.IsScalar()) return node.Scalar();
+  YAML::Node v = YAML::Clone(node);
+  v.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Emitter e;
+  e << v;
+  return std::string(e.c_str());
+}
+
+namespace {
+
 std::string key_yaml(const std::string& key) {
   YAML::Emitter e;
   e << key;

@@ -65,8 +65,8 @@ void refuse_section(Section& parent, const std::string& name, const std::string&
 }
 
 // The scene.material keys an assembly run can override (the assembly's material has these).
-const std::vector<std::string> kOverridable = {"density",         "friction",      "normal_stiffness",
-                                               "shear_stiffness", "poisson_ratio", "global_damping"};
+const std::vector<std::string> kOverridable = {"density",       "friction",       "normal_stiffness", "shear_stiffness",
+                                               "poisson_ratio", "global_damping", "rotational_damping"};
 
 }  // namespace
 
@@ -112,7 +112,7 @@ void SimulateOptions::read(Section& root, const std::vector<std::string>& inputs
           } else if (k == "contact_law" || k == "normal_stiffness_per_area" || k == "shear_stiffness_per_area") {
             m.fail(k, "the traction contact law needs the node areas of a scene's shapes; an assembly run uses the "
                       "per-node law of its material (override density, friction, normal_stiffness, shear_stiffness, "
-                      "poisson_ratio, global_damping)");
+                      "poisson_ratio, global_damping, rotational_damping)");
           }
         }
       }
@@ -259,6 +259,11 @@ void apply_material_overrides(dem::System& system, const SimulateOptions& o, dem
   if (has("friction")) set("friction", m.friction, given.friction, "");
   if (has("normal_stiffness")) set("normal_stiffness", m.normal_stiffness, given.normal_stiffness, "");
   if (has("global_damping")) set("global_damping", m.global_damping, given.global_damping, "");
+  if (has("rotational_damping")) {
+    double effective = m.rotation_damping();
+    set("rotational_damping", effective, given.rotational_damping, "");
+    m.rotational_damping = effective;
+  }
   if (has("shear_stiffness")) {
     set("shear_stiffness", m.shear_stiffness, given.shear_stiffness, "");
   } else if (has("normal_stiffness") || has("poisson_ratio")) {

@@ -4,10 +4,14 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
 #include <type_traits>
+#include <utility>
+
+#include <yaml-cpp/yaml.h>
 
 #include "idem/analysis/analyze.hpp"
 #include "idem/core/cli.hpp"
@@ -77,6 +81,93 @@ const config::OptionTable<SweepOptions>& SweepOptions::options() {
 void SweepOptions::read(config::Section& root) {
   config::Section s = root.section("sweep", "the collapse sweep over MPI ranks (the sweep tool)");
   options().read(s, *this);
+  if (!s.has("grid")) return;
+  if (!s.is_map("grid")) s.fail("grid", "expected a map of configuration keys to lists of values, e.g. "
+                                        "{scene.material.global_damping: [0, 20]}");
+  config::Section g = s.section("grid", "settings crossed with the members and conditions (KEY: [V1, V2, ...])");
+  for (const std::string& key : g.user_keys()) {
+    std::vector<std::string> values;
+    if (g.is_scalar(key)) {
+      std::string one;
+      g.read(key, one);
+      values.push_back(one);
+    } else {
+      g.read(key, values);
+    }
+    add_grid(cat(key, "=[", join(values, ", "), "]"), g.child_path(key));
+  }
+}
+
+void SweepOptions::add_grid(const std::string& assignment, const std::string& source) {
+  const auto eq = assignment.find('=');
+  const std::string key = trim(assignment.substr(0, eq == std::string::npos ? 0 : eq));
+  if (eq == std::string::npos || key.empty())
+    throw ConfigError(cat(source, ": expected KEY=[V1,V2,...], e.g. scene.material.global_damping=[0,20]"));
+  if (key.find('.') == std::string::npos || key.front() == '.' || key.back() == '.' ||
+      key.find_first_of(" ,[]=") != std::string::npos)
+    throw ConfigError(cat(source, ": '", key, "' is not a configuration key (section.key, e.g. scene.material.friction)"));
+  if (key.rfind("sweep.", 0) == 0 || key.rfind("analyze.", 0) == 0)
+    throw ConfigError(cat(source, ": ", key, " is a setting of the sweep or of its one analyze, not of the runs; ",
+                          "the grid crosses run settings (simulate.*, scene.*, coupling.*)"));
+  for (const GridAxis& a : grid)
+    if (a.key == key) throw ConfigError(cat(source, ": ", key, " is already in the grid"));
+  const std::string text = assignment.substr(eq + 1);
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(cat(source, ": cannot parse the values '", text, "': ", e.msg));
+  }
+  GridAxis axis;
+  axis.key = key;
+  if (node.IsScalar()) {
+    axis.values.push_back(node.Scalar());
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      if (!node[i].IsScalar())
+        throw ConfigError(cat(source, ": value ", i + 1, " of ", key, " is not a single value (lists and maps are not "
+                              "grid values)"));
+      axis.values.push_back(node[i].Scalar());
+    }
+  }
+  if (axis.values.empty()) throw ConfigError(cat(source, ": ", key, " has no values"));
+  for (std::size_t i = 0; i < axis.values.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (axis.values[i] == axis.values[j])
+        throw ConfigError(cat(source, ": ", key, " takes the value ", axis.values[i], " twice"));
+  grid.push_back(std::move(axis));
+}
+
+std::vector<Combination> combinations(const std::vector<GridAxis>& grid) {
+  std::vector<Combination> out(1);
+  std::vector<std::string> names;
+  for (const GridAxis& a : grid) {
+    const std::string leaf = a.key.substr(a.key.rfind('.') + 1);
+    const bool shared = std::count_if(grid.begin(), grid.end(), [&](const GridAxis& b) {
+                          return b.key.substr(b.key.rfind('.') + 1) == leaf;
+                        }) > 1;
+    names.push_back(shared ? a.key : leaf);
+  }
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    std::vector<Combination> next;
+    for (const Combination& c : out)
+      for (const std::string& v : grid[k].values) {
+        Combination n = c;
+        std::string safe;
+        for (char ch : v)
+          safe += std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '+' || ch == '_' ? ch : '_';
+        n.folder += cat(n.folder.empty() ? "" : "/", names[k], "=", safe);
+        n.sets.push_back(cat(grid[k].key, "=", v));
+        next.push_back(std::move(n));
+      }
+    out = std::move(next);
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (out[i].folder == out[j].folder)
+        throw ConfigError(cat("sweep.grid: two combinations would share the folder ", out[i].folder,
+                              " (values that differ only in characters other than letters, digits, . - + _)"));
+  return out;
 }
 
 void SweepOptions::check() const { options().check(*this, "sweep"); }
@@ -88,21 +179,25 @@ std::vector<Task> plan(const SweepOptions& options, const std::string& out_dir) 
     std::iota(members.begin(), members.end(), 1);
   }
   std::sort(members.begin(), members.end());
+  const std::vector<Combination> combos = combinations(options.grid);
   std::vector<Task> tasks;
-  for (const std::string& condition : condition_names().names()) {
-    if (std::find(options.conditions.begin(), options.conditions.end(), condition) == options.conditions.end()) continue;
-    for (int m : members) {
-      Task t;
-      char id[16];
-      std::snprintf(id, sizeof id, "M%02d", m);
-      t.id = id;
-      t.condition = condition;
-      t.input = (fs::path(options.assemblies) / (t.id + ".h5")).string();
-      t.output = (fs::path(out_dir) / "runs" / (t.id + "_" + condition + ".h5")).string();
-      t.cost = t.condition == "wet" ? options.wet_cost : 1.0;
-      tasks.push_back(std::move(t));
+  for (std::size_t c = 0; c < combos.size(); ++c)
+    for (const std::string& condition : condition_names().names()) {
+      if (std::find(options.conditions.begin(), options.conditions.end(), condition) == options.conditions.end())
+        continue;
+      for (int m : members) {
+        Task t;
+        char id[16];
+        std::snprintf(id, sizeof id, "M%02d", m);
+        t.id = id;
+        t.condition = condition;
+        t.input = (fs::path(options.assemblies) / (t.id + ".h5")).string();
+        t.output = (fs::path(out_dir) / combos[c].folder / "runs" / (t.id + "_" + condition + ".h5")).string();
+        t.combination = c;
+        t.cost = t.condition == "wet" ? options.wet_cost : 1.0;
+        tasks.push_back(std::move(t));
+      }
     }
-  }
   return tasks;
 }
 
@@ -135,11 +230,9 @@ io::ToolSpec spec_named(const std::string& name, std::vector<std::string> sectio
 // What `spec`'s tool would do with these -c files, --set assignments, inputs and output, done
 // in this process as rank 0 of 1: the configuration built, read by Options and checked for
 // unused keys as run_tool does (io/tool.hpp), then `work`.
-template <class Options, class Work>
-void run_in_process(const io::ToolSpec& spec, const std::vector<std::string>& files, const std::vector<std::string>& sets,
-                    const std::vector<std::string>& inputs, const std::string& output, Work work,
-                    const std::vector<std::string>& extra_args = {}) {
-  config::Document doc;
+template <class Options>
+Options configure(config::Document& doc, const io::ToolSpec& spec, const std::vector<std::string>& files,
+                  const std::vector<std::string>& sets, const std::vector<std::string>& inputs) {
   for (const std::string& f : files) doc.merge_file(f);
   for (const std::string& s : sets) doc.apply_set(s);
   std::vector<std::string> foreign;
@@ -153,6 +246,15 @@ void run_in_process(const io::ToolSpec& spec, const std::vector<std::string>& fi
   else
     options.read(root);
   doc.check_unused();
+  return options;
+}
+
+template <class Options, class Work>
+void run_in_process(const io::ToolSpec& spec, const std::vector<std::string>& files, const std::vector<std::string>& sets,
+                    const std::vector<std::string>& inputs, const std::string& output, Work work,
+                    const std::vector<std::string>& extra_args = {}) {
+  config::Document doc;
+  const Options options = configure<Options>(doc, spec, files, sets, inputs);
   std::vector<std::string> args = inputs;
   args.push_back("--output");
   args.push_back(output);
@@ -164,23 +266,45 @@ void run_in_process(const io::ToolSpec& spec, const std::vector<std::string>& fi
   work(options, ctx);
 }
 
+// The -c files and --set assignments of a task's simulate: the sweep's, the wet configuration
+// for a wet run, the end time, then the task's combination of the grid.
+std::pair<std::vector<std::string>, std::vector<std::string>> run_configuration(
+    const Task& task, const SweepOptions& options, const std::vector<Combination>& combos,
+    const std::vector<std::string>& files, const std::vector<std::string>& sets) {
+  std::vector<std::string> run_files = files;
+  if (task.condition == "wet") {
+    if (options.wet_config.empty())
+      throw ConfigError("sweep: wet runs need sweep.wet_config (--wet-config FILE: the water and the coupling)");
+    run_files.push_back(options.wet_config);
+  }
+  std::vector<std::string> run_sets = sets;
+  run_sets.push_back("simulate.end_time=" + config::format_number(options.end_time));
+  const Combination& c = combos.at(task.combination);
+  run_sets.insert(run_sets.end(), c.sets.begin(), c.sets.end());
+  return {run_files, run_sets};
+}
+
+io::ToolSpec simulate_spec() {
+  io::ToolSpec spec = spec_named("simulate", {"scene", "simulate", "coupling"});
+  spec.flags = {{"restart", 0, "CHECKPOINT", "continue from a checkpoint"}};
+  return spec;
+}
+
+std::string task_label(const Task& task, const std::vector<Combination>& combos) {
+  const std::string& folder = combos.at(task.combination).folder;
+  return cat(task.id, " ", task.condition, folder.empty() ? std::string() : cat(" [", folder, "]"));
+}
+
 // Runs one task in this process; returns its exit code (0: done) and logs the outcome.
-int run_task(const Task& task, const SweepOptions& options, const std::vector<std::string>& files,
-             const std::vector<std::string>& sets, int rank) {
-  const std::string label = cat(task.id, " ", task.condition);
+int run_task(const Task& task, const SweepOptions& options, const std::vector<Combination>& combos,
+             const std::vector<std::string>& files, const std::vector<std::string>& sets, int rank) {
+  const std::string label = task_label(task, combos);
   Timer timer;
   try {
     if (!fs::exists(task.input))
       throw IoError(cat("sweep: ", label, ": the assembly ", task.input, " does not exist (run assemble-column first)"));
     fs::create_directories(fs::path(task.output).parent_path());
-    std::vector<std::string> run_files = files;
-    if (task.condition == "wet") {
-      if (options.wet_config.empty())
-        throw ConfigError("sweep: wet runs need sweep.wet_config (--wet-config FILE: the water and the coupling)");
-      run_files.push_back(options.wet_config);
-    }
-    std::vector<std::string> run_sets = sets;
-    run_sets.push_back("simulate.end_time=" + config::format_number(options.end_time));
+    auto [run_files, run_sets] = run_configuration(task, options, combos, files, sets);
     // Checkpoints: an unfinished run of an earlier sweep continues from its own (simulate's
     // --restart, which refuses one written with other settings); --force starts afresh.
     std::vector<std::string> extra;
@@ -194,9 +318,7 @@ int run_task(const Task& task, const SweepOptions& options, const std::vector<st
         std::fprintf(stderr, "sweep[%d]: %s: continuing from %s\n", rank, label.c_str(), checkpoint.c_str());
       }
     }
-    io::ToolSpec simulate_spec = spec_named("simulate", {"scene", "simulate", "coupling"});
-    simulate_spec.flags = {{"restart", 0, "CHECKPOINT", "continue from a checkpoint"}};
-    run_in_process<simulate::SimulateOptions>(simulate_spec, run_files, run_sets, {task.input}, task.output,
+    run_in_process<simulate::SimulateOptions>(simulate_spec(), run_files, run_sets, {task.input}, task.output,
                                               simulate::run_simulate, extra);
     std::fprintf(stderr, "sweep[%d]: %s: done in %s -> %s\n", rank, label.c_str(), format_duration(timer.seconds()).c_str(),
                  task.output.c_str());
@@ -223,6 +345,7 @@ void run_sweep(const SweepOptions& options, io::Context& ctx) {
   if (options.assemblies.empty())
     throw ConfigError("sweep: no assemblies folder: give --assemblies DIR (sweep.assemblies)");
   const std::vector<Task> tasks = plan(options, out_dir);
+  const std::vector<Combination> combos = combinations(options.grid);
   const std::vector<std::vector<std::size_t>> mine = assign(tasks, ranks);
   const std::vector<std::string> files = ctx.args().all("config");
   // --set assignments of the sweep itself stay with it; analyze's go to analyze, the others to
@@ -232,9 +355,28 @@ void run_sweep(const SweepOptions& options, io::Context& ctx) {
     if (s.rfind("sweep.", 0) == 0) continue;
     (s.rfind("analyze.", 0) == 0 ? analyze_sets : sets).push_back(s);
   }
-  if (rank == 0)
-    log::info(cat(tasks.size(), " runs (", join(options.conditions), ", ", options.end_time, " s each) over ",
-                  ranks, " rank", ranks == 1 ? "" : "s", " into ", out_dir));
+  // Every combination's configuration, read for each condition as its runs will read it, before
+  // any run starts: a misspelt key or a value out of range stops the sweep here.
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const Task& t = tasks[i];
+    if (i > 0 && tasks[i - 1].combination == t.combination && tasks[i - 1].condition == t.condition) continue;
+    auto [run_files, run_sets] = run_configuration(t, options, combos, files, sets);
+    try {
+      config::Document doc;
+      configure<simulate::SimulateOptions>(doc, simulate_spec(), run_files, run_sets, {t.input});
+    } catch (const ConfigError& e) {
+      const std::string& folder = combos[t.combination].folder;
+      throw ConfigError(cat("sweep: the ", t.condition, " runs", folder.empty() ? std::string() : cat(" of ", folder),
+                            " would not start: ", e.what()));
+    }
+  }
+  if (rank == 0) {
+    std::vector<std::string> keys;
+    for (const GridAxis& a : options.grid) keys.push_back(cat(a.key, " (", a.values.size(), ")"));
+    log::info(cat(tasks.size(), " runs (", join(options.conditions), ", ", options.end_time, " s each",
+                  keys.empty() ? std::string() : cat("; ", combos.size(), " combinations of ", join(keys, " x ")),
+                  ") over ", ranks, " rank", ranks == 1 ? "" : "s", " into ", out_dir));
+  }
   // Run progress lines would interleave between ranks: each rank reports its runs in one line.
   const log::Level level = log::level();
   if (ranks > 1 && level == log::Level::kNormal) log::set_level(log::Level::kQuiet);
@@ -242,13 +384,13 @@ void run_sweep(const SweepOptions& options, io::Context& ctx) {
   for (std::size_t t : mine[rank]) {
     const Task& task = tasks[t];
     if (!options.force && fs::exists(task.output)) {
-      std::fprintf(stderr, "sweep[%d]: %s %s: %s exists, kept (--force reruns it)\n", rank, task.id.c_str(),
-                   task.condition.c_str(), task.output.c_str());
+      std::fprintf(stderr, "sweep[%d]: %s: %s exists, kept (--force reruns it)\n", rank,
+                   task_label(task, combos).c_str(), task.output.c_str());
       ++skipped;
       continue;
     }
-    std::fprintf(stderr, "sweep[%d]: %s %s: started\n", rank, task.id.c_str(), task.condition.c_str());
-    const int code = run_task(task, options, files, sets, rank);
+    std::fprintf(stderr, "sweep[%d]: %s: started\n", rank, task_label(task, combos).c_str());
+    const int code = run_task(task, options, combos, files, sets, rank);
     worst = std::max(worst, code);
     if (code == 0) ++done;
     check_interrupt();
@@ -272,6 +414,11 @@ void run_sweep(const SweepOptions& options, io::Context& ctx) {
   if (!options.analyze || rank != 0) return;
   std::vector<std::string> runs;
   for (const Task& t : tasks) runs.push_back(t.output);
+  if (!options.grid.empty()) {
+    std::vector<std::string> keys;
+    for (const GridAxis& a : options.grid) keys.push_back(a.key);
+    analyze_sets.push_back(cat("analyze.keys=[", join(keys, ", "), "]"));
+  }
   const std::string results = (fs::path(out_dir) / "results").string();
   run_in_process<analysis::AnalyzeOptions>(spec_named("analyze", {"analyze"}), files, analyze_sets, runs, results,
                                            analysis::run_analyze);

@@ -22,6 +22,8 @@ struct SyntheticRun {
   std::vector<double> energy_time, energy_x, energy_z;  // observables (J); empty: none written
   std::string schema = "idem/run";
   bool parameters = true;  // write /parameters
+  std::string config;      // the root attribute `config` (the resolved YAML of the run)
+  std::vector<std::string> overrides;  // /parameters/overrides when non-empty
 
   size_t grains() const { return mass.size(); }
   // A column of `n` grains of diameter `d` (density 2500) side by side along x, at rest at t = 0.
@@ -51,7 +53,7 @@ struct SyntheticRun {
 
 inline void write_run(const std::filesystem::path& path, const SyntheticRun& r) {
   const size_t n = r.grains();
-  io::H5mdWriter w(path.string(), {r.schema, "1.0", "test", "", ""}, n);
+  io::H5mdWriter w(path.string(), {r.schema, "1.0", "test", r.config, ""}, n);
   for (size_t f = 0; f < r.times.size(); ++f) {
     io::ParticleFrame fr;
     fr.position = r.position[f];
@@ -83,6 +85,7 @@ inline void write_run(const std::filesystem::path& path, const SyntheticRun& r) 
     p.write("wall_point", std::vector<std::array<double, 3>>{{0, 0, 0}}, {"m"});
     p.write("wall_normal", std::vector<std::array<double, 3>>{{0, 0, 1}}, {"1"});
     p.write("wall_release_time", std::vector<double>{-1.0}, {"s"});
+    if (!r.overrides.empty()) p.write_strings("overrides", r.overrides);
   }
   w.commit();
 }

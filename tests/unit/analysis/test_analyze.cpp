@@ -285,6 +285,85 @@ TEST(Analyze, DryAndWetOfOneMorphologySideBySide) {
   EXPECT_FALSE(fs::exists(alone / "dry_vs_wet.csv"));
 }
 
+// analyze.keys: each run's value of a setting, read from its configuration, labels its row and
+// splits the fits and the pairs. Two families of three dry runs on two laws (damping 0: the
+// paper's; damping 20: half the displacement), and a wet run for M01 of each: each family's fit
+// recovers its own law exactly, and each wet run pairs with the dry run of its own damping.
+TEST(Analyze, KeysSplitTheFitsAndPairsAndBecomeColumns) {
+  const fs::path dir = scratch("keys");
+  const std::vector<double> S{0.7, 0.85, 1.0};
+  std::vector<std::string> paths;
+  for (double damping : {0.0, 20.0}) {
+    const std::string folder = damping == 0 ? "g0" : "g20";
+    fs::create_directories(dir / folder);
+    const std::string config = cat("simulate:\n  safety: 0.5\nscene:\n  material:\n    global_damping: ", damping,
+                                   "\n    friction: 0.5\n");
+    for (size_t k = 0; k < S.size(); ++k) {
+      const double x = (damping == 0 ? 1.0 : 0.5) * kBeta * std::exp(kAlpha * S[k]);
+      const int m = k == 0 ? 1 : k == 1 ? 10 : 20;
+      test::SyntheticRun r = block_run(S[k], x, 0.5, 0.85e-3, "dry", m);
+      r.config = config;
+      r.overrides = {cat("scene.material.global_damping: ", damping, " (assembly: 20)")};
+      const fs::path path = dir / folder / cat("M", m < 10 ? "0" : "", m, "_dry.h5");
+      test::write_run(path, r);
+      paths.push_back(path.string());
+    }
+    test::SyntheticRun w = block_run(S[0], damping == 0 ? 4.0 : 1.0, 0.5, 0.85e-3, "wet", 1);
+    w.config = config;
+    w.overrides = {cat("scene.material.global_damping: ", damping, " (assembly: 20)")};
+    test::write_run(dir / folder / "M01_wet.h5", w);
+    paths.push_back((dir / folder / "M01_wet.h5").string());
+  }
+  AnalyzeOptions o;
+  o.paraview = false;
+  o.keys = {"scene.material.global_damping", "simulate.safety", "scene.material.friction"};
+  const AnalysisResult res = analyze(paths, dir / "results", o);
+
+  const Csv runout = read_csv(dir / "results" / "runout.csv");
+  ASSERT_EQ(runout.rows.size(), 8u);
+  EXPECT_EQ(runout.col.at("scene.material.friction"), runout.rows[0].size() - 1);  // the keys come last
+  EXPECT_EQ(runout.at(0, "scene.material.global_damping"), "0");
+  EXPECT_EQ(runout.at(4, "scene.material.global_damping"), "20");
+  EXPECT_EQ(runout.at(4, "simulate.safety"), "0.5");
+  // friction was not overridden: the assembly's own value acted, and the column says so.
+  EXPECT_EQ(runout.at(0, "scene.material.friction"), "assembly");
+
+  const Csv fit = read_csv(dir / "results" / "fit.csv");
+  ASSERT_EQ(fit.rows.size(), 4u);  // dry and wet for each damping
+  for (size_t r = 0; r < 4; ++r) {
+    if (fit.at(r, "condition") != "dry") continue;
+    const double scale = fit.at(r, "scene.material.global_damping") == "0" ? 1.0 : 0.5;
+    EXPECT_NEAR(fit.num(r, "alpha"), kAlpha, 1e-6) << r;
+    EXPECT_NEAR(fit.num(r, "beta"), scale * kBeta, 1e-6 * kBeta) << r;
+    EXPECT_EQ(fit.at(r, "runs"), "3");
+  }
+  EXPECT_TRUE(res.fits.at("dry, global_damping=0, safety=0.5, friction=assembly").ok);
+  EXPECT_FALSE(res.fits.at("wet, global_damping=20, safety=0.5, friction=assembly").ok);  // one run
+
+  const Csv pairs = read_csv(dir / "results" / "dry_vs_wet.csv");
+  ASSERT_EQ(pairs.rows.size(), 2u);
+  for (size_t r = 0; r < 2; ++r) {
+    const bool zero = pairs.at(r, "scene.material.global_damping") == "0";
+    EXPECT_NEAR(pairs.num(r, "x_disp_dry"), (zero ? 1.0 : 0.5) * kBeta * std::exp(kAlpha * S[0]), 1e-9);
+    EXPECT_NEAR(pairs.num(r, "x_disp_wet"), zero ? 4.0 : 1.0, 1e-9);
+  }
+  // Figures per group, named by the group's values.
+  EXPECT_TRUE(is_png(dir / "results" / "trajectories_dry_global_damping-0_safety-0.5_friction-assembly.png"));
+  EXPECT_TRUE(is_png(dir / "results" / "displacement.png"));
+
+  // A key no run has is refused, naming it; a malformed key too.
+  AnalyzeOptions bad = o;
+  bad.keys = {"scene.material.global_dampin"};
+  try {
+    analyze(paths, dir / "bad", bad);
+    ADD_FAILURE() << "a key no run has was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("global_dampin"), std::string::npos) << e.what();
+  }
+  bad.keys = {"friction"};
+  EXPECT_THROW(analyze(paths, dir / "bad", bad), ConfigError);
+}
+
 TEST(Analyze, SameFileNamesInTwoFoldersGetDistinctNames) {
   const fs::path dir = scratch("names");
   fs::create_directories(dir / "old");

@@ -4,6 +4,7 @@
 #include "analytic_shapes.hpp"
 #include "idem/dem/engine.hpp"
 #include "idem/dem/run.hpp"
+#include "idem/core/error.hpp"
 #include "idem/dem/timestep.hpp"
 
 using namespace idem;
@@ -214,4 +215,41 @@ TEST(Dynamics, BoxOnAnInclineStaysWhenTanThetaIsBelowMu) {
   EXPECT_LT(std::fabs(creep.first), 1e-8);
   EXPECT_LT(std::fabs(creep.second), 1e-8);
   EXPECT_LT(std::fabs(creep.second - creep.first), 1e-9);
+}
+
+// The global damping acts on the translation and, unless rotational_damping sets it apart, on
+// the rotation: a free grain (no gravity, no contact) moving and spinning keeps exactly what is
+// not damped and loses what is as the centred form's factor ((1 − γΔt/2)/(1 + γΔt/2))^n
+// (exp(−γt) to O(γΔt)²). Tolerances: 1e-12 relative, rounding over 2000 steps.
+TEST(Dynamics, RotationalDampingActsOnTheRotationAlone) {
+  auto run = [](double gamma, double gamma_r, Eigen::Vector3d& v, Eigen::Vector3d& w) {
+    dem::System sys;
+    sys.gravity.setZero();
+    sys.shapes.push_back(test::sphere(0.5e-3, 300));
+    sys.material.global_damping = gamma;
+    sys.material.rotational_damping = gamma_r;
+    dem::Grain g;
+    g.velocity = Eigen::Vector3d(0.1, 0, 0);
+    sys.grains = {g};
+    sys.assign_mass_properties();
+    sys.grains[0].set_angular_velocity(Eigen::Vector3d(0, 0, 50));
+    dem::Engine engine(sys);
+    for (int n = 0; n < 2000; ++n) engine.step(1e-5);
+    v = sys.grains[0].velocity;
+    w = sys.grains[0].angular_velocity;
+  };
+  const double f = std::pow((1 - 0.5 * 20 * 1e-5) / (1 + 0.5 * 20 * 1e-5), 2000);  // γ = 20 1/s over 0.02 s
+  Eigen::Vector3d v, w;
+  run(20, -1, v, w);  // the paper's convention: one γ on both
+  EXPECT_NEAR(v.x(), 0.1 * f, 1e-12 * 0.1);
+  EXPECT_NEAR(w.z(), 50 * f, 1e-12 * 50);
+  run(20, 0, v, w);  // translation only
+  EXPECT_NEAR(v.x(), 0.1 * f, 1e-12 * 0.1);
+  EXPECT_NEAR(w.z(), 50, 1e-12 * 50);
+  run(0, 20, v, w);  // rotation only
+  EXPECT_NEAR(v.x(), 0.1, 1e-12 * 0.1);
+  EXPECT_NEAR(w.z(), 50 * f, 1e-12 * 50);
+  dem::Material bad;
+  bad.rotational_damping = -2;
+  EXPECT_THROW(bad.check(), ConfigError);
 }

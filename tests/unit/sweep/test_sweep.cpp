@@ -74,3 +74,60 @@ TEST(SweepAssign, EveryRunOnceAndTheLoadsBalanced) {
   }
   EXPECT_THROW(assign(tasks, 0), idem::ConfigError);
 }
+
+// A grid crosses its values with the members and conditions: every combination once, the last
+// key fastest, each in its own folder, its --set assignments in the grid's order.
+TEST(SweepGrid, EveryCombinationInItsOwnFolder) {
+  SweepOptions o;
+  o.assemblies = "asm";
+  o.morphologies = {1, 20};
+  o.conditions = {"dry"};
+  o.add_grid("scene.material.global_damping=[0, 20]", "--grid");
+  o.add_grid("simulate.safety=[0.25,0.5]", "--grid");
+  const std::vector<Combination> c = combinations(o.grid);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c[0].folder, "global_damping=0/safety=0.25");
+  EXPECT_EQ(c[1].folder, "global_damping=0/safety=0.5");
+  EXPECT_EQ(c[3].folder, "global_damping=20/safety=0.5");
+  EXPECT_EQ(c[2].sets, (std::vector<std::string>{"scene.material.global_damping=20", "simulate.safety=0.25"}));
+  const std::vector<Task> t = plan(o, "out");
+  ASSERT_EQ(t.size(), 8u);
+  EXPECT_EQ(t[0].output, "out/global_damping=0/safety=0.25/runs/M01_dry.h5");
+  EXPECT_EQ(t[7].output, "out/global_damping=20/safety=0.5/runs/M20_dry.h5");
+  EXPECT_EQ(t[5].combination, 2u);
+  // No grid: one empty combination, the folders of the plain sweep.
+  EXPECT_EQ(combinations({}).size(), 1u);
+  EXPECT_TRUE(combinations({}).front().folder.empty());
+}
+
+// Two keys with the same last component are named in full; a value's odd characters become _.
+TEST(SweepGrid, FolderNamesStayUnambiguous) {
+  SweepOptions o;
+  o.add_grid("scene.material.friction=[0.3]", "a");
+  o.add_grid("walls.friction=[side wall]", "b");
+  const std::vector<Combination> c = combinations(o.grid);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].folder, "scene.material.friction=0.3/walls.friction=side_wall");
+}
+
+TEST(SweepGrid, BadGridsAreRefusedNamingThem) {
+  auto refused = [](const std::string& g) {
+    SweepOptions o;
+    o.add_grid("simulate.safety=[0.25]", "first");
+    try {
+      o.add_grid(g, "--grid " + g);
+    } catch (const idem::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refused("simulate.safety=[0.5]").find("already in the grid"), std::string::npos);
+  EXPECT_NE(refused("safety=[0.5]").find("not a configuration key"), std::string::npos);
+  EXPECT_NE(refused("scene.material.friction=[]").find("has no values"), std::string::npos);
+  EXPECT_NE(refused("scene.material.friction=[0.3, 0.3]").find("twice"), std::string::npos);
+  EXPECT_NE(refused("scene.gravity=[[0, 0, -9.81]]").find("not a single value"), std::string::npos);
+  EXPECT_NE(refused("sweep.end_time=[0.1]").find("not of the runs"), std::string::npos);
+  EXPECT_NE(refused("analyze.keys=[a.b]").find("not of the runs"), std::string::npos);
+  EXPECT_NE(refused("scene.material.friction").find("expected KEY="), std::string::npos);
+  EXPECT_TRUE(refused("scene.material.friction=0.3").empty());  // one value, no list
+}

@@ -9,6 +9,8 @@
 //                 morphology, mean_sphericity,
 //                 x_disp_dry, x_disp_wet, wet_exceeds_dry (1/0), runout_dry, runout_wet,
 //                 t_ex_end_dry, t_ex_end_wet, ex_max_dry, ex_max_wet
+//   (analyze.keys: each of these three tables gets one more column per key, named by the key,
+//   and fit.csv and dry_vs_wet.csv one row per condition or pair and set of the keys' values)
 //   fit.csv       one row per condition present: condition, alpha, beta, r2 (x_disp = β e^{α S},
 //                 nonlinear least squares on x_disp, fit.hpp), then runs (points used),
 //                 alpha_loglinear, beta_loglinear (the start); NaN with the reason in the log
@@ -16,8 +18,9 @@
 //   energy.csv    long format: run, condition, morphology, t_star, ex_star, ez_star (t/√(d/g),
 //                 E_x/mgd, E_z/mgd); every k-th stored sample of each run, k the smallest step
 //                 that keeps at most analyze.energy_rows rows per run, the last sample included
-//   trajectories_COND.png, snapshots_COND.png, energy_COND.png (per condition),
-//   displacement.png, energy_max.png
+//   trajectories_COND.png, snapshots_COND.png, energy_COND.png (per condition; with analyze.keys
+//   per group, COND_KEY-VALUE_…), displacement.png (with the paper's two laws dashed),
+//   energy_max.png
 //   RUN.xdmf + RUN.paraview.h5  the frames of each run for ParaView (paraview.hpp)
 //
 // Every file is written under a temporary name and renamed when complete.
@@ -49,6 +52,13 @@ struct AnalyzeOptions {
   std::vector<int> energy_morphologies{1, 6, 11, 15, 20};  // energy curves drawn when a condition has > 10 runs
   bool plots = true;          // write the PNG figures
   bool paraview = true;       // write RUN.xdmf + RUN.paraview.h5
+  // Configuration keys ("scene.material.global_damping") whose value in each run's file (its
+  // `config` attribute) becomes a column of runout.csv, fit.csv and dry_vs_wet.csv, in this
+  // order after the others, and splits the runs into groups: one fit, one dry-wet pairing and
+  // one series in the figures per condition and set of values (the sweep's --grid gives them).
+  // A scene.material key of an assembly run that did not override it reads "assembly" (the
+  // assembly's own value acted; runout.csv's friction column gives the friction that did).
+  std::vector<std::string> keys;
 
   // The keys of `analyze` and their ranges (options.hpp).
   static const config::OptionTable<AnalyzeOptions>& options();
@@ -60,9 +70,9 @@ struct AnalyzeOptions {
 
 struct AnalysisResult {
   std::vector<RunSummary> runs;                 // in input order
-  std::map<std::string, ExponentialFit> fits;   // per condition present
-  std::map<std::string, double> spearman_x_disp;  // per condition: Spearman of S with x_disp
-  std::map<std::string, double> spearman_runout;  // per condition: Spearman of S with the runout
+  std::map<std::string, ExponentialFit> fits;   // per group present (the condition without analyze.keys)
+  std::map<std::string, double> spearman_x_disp;  // per group: Spearman of S with x_disp
+  std::map<std::string, double> spearman_runout;  // per group: Spearman of S with the runout
   std::vector<std::filesystem::path> files;     // everything written
 };
 

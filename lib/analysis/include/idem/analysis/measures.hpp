@@ -50,6 +50,10 @@ double initial_edge(const RunData& run);
 
 struct RunSummary {
   std::string name, condition;
+  // analyze.keys: the run's value of each key, and its group (the condition, then key=value for
+  // each key: the runs that share one fit, one dry-wet pairing and one series in the figures).
+  std::vector<std::string> key_values;
+  std::string group;
   int morphology = 0;
   double mean_sphericity = kNaN, mean_sphericity_wadell = kNaN, mean_roundness = kNaN, friction = kNaN;
   double mean_diameter = kNaN;  // m (d)

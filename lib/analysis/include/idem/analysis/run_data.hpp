@@ -43,6 +43,8 @@ struct RunData {
   Vec3 gravity{0, 0, -9.81};      // m/s²
   double mean_diameter = kNaN;    // m, d of the paper (mean equivalent diameter)
   double time_step = kNaN;        // s
+  std::string config;             // the configuration the run was made with (root attribute `config`)
+  std::vector<std::string> overrides;  // "scene.material.KEY: VALUE (assembly: …)" (/parameters/overrides)
 
   std::vector<double> grain_mass;      // kg, per grain
   std::vector<double> grain_diameter;  // m, equivalent diameter per grain

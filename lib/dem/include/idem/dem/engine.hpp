@@ -15,7 +15,8 @@
 //
 // Integration: leapfrog with the global damping γ in its centred form,
 //   v ← [(1 − γΔt/2) v + Δt F/m] / (1 + γΔt/2),  x ← x + Δt v,
-// and the same for the angular momentum L (lab) with the torque; the rotation itself is the
+// and the same for the angular momentum L (lab) with the torque and the rotational damping γ_r
+// (Material::rotation_damping(): γ unless set apart); the rotation itself is the
 // exact free-rigid-body splitting of Dullweber, Leimkuhler & McLachlan (1997) in the principal
 // frame (rotations about body axes 1, 2, 3, 2, 1 with Strang weights), which keeps |L| and the
 // lab-frame L exactly constant when there is no torque and is second order in Δt.
@@ -119,7 +120,9 @@ class Engine {
 // Exact free rotation of a rigid body by dt: splitting in the principal frame (see above).
 void free_rotation(Grain& grain, double dt);
 
-// Newton–Euler update of one grain with total force and torque (lab) and damping gamma (1/s).
-void integrate(Grain& grain, const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double dt, double gamma);
+// Newton–Euler update of one grain with total force and torque (lab), the damping gamma of its
+// translation and gamma_r of its rotation (1/s).
+void integrate(Grain& grain, const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double dt, double gamma,
+               double gamma_r);
 
 }  // namespace idem::dem

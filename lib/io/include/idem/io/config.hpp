@@ -25,6 +25,12 @@ namespace idem::config {
 // A number as its shortest round-trip text: 0.45, 1e-06, 2000.
 std::string format_number(double v);
 
+// The value at the dotted `key` ("scene.material.friction"; no list indices) of the YAML `text`
+// (a configuration as Document::resolved_yaml writes it, e.g. a file's `config` attribute), as
+// one line of YAML: a scalar as written, a list or map in flow style ([0, 20]); nullopt when
+// the key is absent. ConfigError when `text` is not YAML (`source` names it).
+std::optional<std::string> value_text(const std::string& text, const std::string& key, const std::string& source);
+
 // Where a key or value came from.
 struct Origin {
   std::string source;  // file path, or "--set a.b=v", or "" for a default
