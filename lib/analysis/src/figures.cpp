@@ -287,7 +287,7 @@ bool in_group(const RunSummary& r, const Series& s) { return (r.group.empty() ? 
 // points when `label_points`, with their legend entry; the panel `p` is the current one.
 template <class Value>
 void group_markers(plot::Figure& fig, const plot::Panel& p, const std::vector<RunSummary>& runs, const Series& g,
-                   Value value, bool label_points, std::vector<plot::LegendEntry>& legend) {
+                   Value value, bool label_points, std::vector<plot::LegendEntry>& legend, bool entry = true) {
   std::vector<double> x, y;
   std::vector<std::string> names;
   for (const auto& r : runs)
@@ -300,7 +300,7 @@ void group_markers(plot::Figure& fig, const plot::Panel& p, const std::vector<Ru
   if (label_points)
     for (size_t i = 0; i < x.size(); ++i)
       fig.text(x[i] + 0.012 * (p.x.hi - p.x.lo), y[i] - 0.015 * (p.y.hi - p.y.lo), names[i], 0.0, 0.65);
-  legend.push_back({cat(g.label, " runs"), g.color, false, 1, condition_symbol(g.condition)});
+  if (entry) legend.push_back({cat(g.label, " runs"), g.color, false, 1, condition_symbol(g.condition)});
 }
 
 // The paper's fits at t = 0.45 s (its fig. 11): x_disp = β e^{α S}.
@@ -365,8 +365,11 @@ void displacement(const std::filesystem::path& png, const std::vector<RunSummary
     p.bottom = panel == 0 ? 0.56 : 0.09;
     p.x = sr;
     p.y = plot::padded_range(panel == 0 ? xs : zs, 0.1, true);
-    // Room above the data for the legend: about 9 % of the panel per entry.
-    const double entries = static_cast<double>(series.size() * (panel == 0 ? 2 : 1) + (panel == 0 ? laws.size() : 0));
+    // Room above the data for the legend: about 9 % of the panel per entry. Beyond a dry and a
+    // wet series (a grid's groups), a group's runs and its fit share one entry.
+    const bool compact = series.size() > 2;
+    const double entries =
+        static_cast<double>(series.size() * (panel == 0 && !compact ? 2 : 1) + (panel == 0 ? laws.size() : 0));
     p.y.hi += 0.1 * entries * (p.y.hi - p.y.lo);
     p.xlabel = "mean sphericity S (Krumbein)";
     p.ylabel = panel == 0 ? "x#ddisp#u = mean(x − x#d0#u)/d" : "z#ddisp#u = mean(z#d0#u − z)/d";
@@ -375,16 +378,18 @@ void displacement(const std::filesystem::path& png, const std::vector<RunSummary
     std::vector<plot::LegendEntry> legend;
     for (const auto& g : series) {
       group_markers(fig, p, runs, g, [&](const RunSummary& r) { return panel == 0 ? r.x_disp : r.z_disp; },
-                    label_points, legend);
+                    label_points, legend, panel == 1 || !compact);
       if (panel == 0) {
+        const std::string symbol = compact ? condition_symbol(g.condition) : "";
         auto it = fits.find(g.group);
         if (it != fits.end() && it->second.ok) {
           const auto& f = it->second;
           fig.line(curve[g.group].first, curve[g.group].second, g.color, 2.0, 2);
-          legend.push_back({cat(g.label, " fit: β = ", sig(f.beta), ", α = ", sig(f.alpha), ", r² = ", fixed(f.r2, 3)),
-                            g.color, true, 2, ""});
+          legend.push_back({cat(g.label, compact ? ": β = " : " fit: β = ", sig(f.beta), ", α = ", sig(f.alpha),
+                                ", r² = ", fixed(f.r2, 3)),
+                            g.color, true, 2, symbol});
         } else if (it != fits.end()) {
-          legend.push_back({cat(g.label, ": no fit (", it->second.why, ")"), g.color, false, 1, ""});
+          legend.push_back({cat(g.label, ": no fit (", it->second.why, ")"), g.color, false, 1, symbol});
         }
       }
     }
