@@ -16,7 +16,10 @@
 # velocity, not per mass); Velocity-Verlet (`fix nve/sphere`); the same time step and steps.
 # Neighbour lists with a skin of 0.1 d, rebuilt when needed. One warm-up step, then STEPS timed
 # steps: wall_s is LIGGGHTS' own "Loop time" of the timed run. PROCS > 1 runs under mpirun with
-# the domain cut along x. KEEP=1 keeps the run folder (its path on stderr).
+# the domain cut along x. KEEP=1 keeps the run folder (its path on stderr). GAMMA (1/s) replaces
+# meta.txt's damping (0: no fix viscous). POSITIONS=FILE: no warm-up step, and the grains'
+# positions at steps 0 and STEPS go to FILE (LIGGGHTS dump: id radius x y z), for
+# bench/dem_cross_code.sh.
 set -euo pipefail
 DIR=$1
 STEPS=$2
@@ -28,7 +31,7 @@ DT=$(meta time_step)
 KN=$(meta normal_stiffness)
 KT=$(meta shear_stiffness)
 MU=$(meta friction)
-GAMMA=$(meta global_damping)
+GAMMA=${GAMMA:-$(meta global_damping)}
 MASS=$(meta mean_mass)
 YMAX=$(meta y_max)
 D=$(meta mean_diameter)
@@ -39,6 +42,12 @@ RUN=$(mktemp -d "${TMPDIR:-/tmp}/idem_liggghts.XXXXXX")
 [ -n "${KEEP:-}" ] || trap 'rm -rf "$RUN"' EXIT
 cp "$DIR/data.lmp" "$RUN/data.lmp"
 WALL="model hooke/stiffness tangential history"
+VISCOUS=""
+if awk -v g="$GAMMA" 'BEGIN { exit !(g > 0) }'; then VISCOUS="fix visc all viscous $VISC"; fi
+FIRST="run 1"
+[ -z "${POSITIONS:-}" ] ||
+  FIRST="dump final all custom $STEPS positions.dump id radius x y z
+dump_modify final format \"%d %.17g %.17g %.17g %.17g\""
 cat > "$RUN/in.column" <<EOF
 # the idem collapse column as spheres (bench/liggghts_column.sh)
 atom_style granular
@@ -65,13 +74,13 @@ fix wx all wall/gran $WALL primitive type 1 xplane 0.0
 fix wy0 all wall/gran $WALL primitive type 1 yplane 0.0
 fix wy1 all wall/gran $WALL primitive type 1 yplane $YMAX
 fix integr all nve/sphere
-fix visc all viscous $VISC
+$VISCOUS
 compute cn all contact/atom
 compute pairs all reduce sum c_cn
 thermo_style custom step atoms c_pairs
 thermo $(( STEPS / 10 > 0 ? STEPS / 10 : 1 ))
 thermo_modify lost error norm no
-run 1
+$FIRST
 run $STEPS
 EOF
 if [ "$PROCS" -gt 1 ]; then
@@ -80,9 +89,11 @@ else
   (cd "$RUN" && liggghts -in in.column -echo none -log log.txt > out.txt 2>&1)
 fi
 [ -z "${KEEP:-}" ] || echo "liggghts_column: run folder $RUN" >&2
+[ -z "${POSITIONS:-}" ] || cp "$RUN/positions.dump" "$POSITIONS"
 LOOP=$(awk '/^Loop time of/ { t = $4 } END { print t }' "$RUN/log.txt")
 # contact/atom counts each contact at both grains (walls at one): pairs ≈ sum / 2 (thermo rows of the timed run).
-PAIRS=$(awk '/^Loop time of/ { n++ } /^ *Step +Atoms/ { inrun = 1; next } inrun && $1 ~ /^[0-9]+$/ { if (n == 1) { s += $3; c++ } } /^Loop time/ { inrun = 0 } END { if (c) printf "%.6g", s / c / 2 }' "$RUN/log.txt")
+TIMED=$([ -n "${POSITIONS:-}" ] && echo 0 || echo 1)
+PAIRS=$(awk -v timed="$TIMED" '/^Loop time of/ { n++ } /^ *Step +Atoms/ { inrun = 1; next } inrun && $1 ~ /^[0-9]+$/ { if (n == timed) { s += $3; c++ } } /^Loop time/ { inrun = 0 } END { if (c) printf "%.6g", s / c / 2 }' "$RUN/log.txt")
 [ -n "$LOOP" ] || { echo "liggghts_column: LIGGGHTS failed:" >&2; tail -20 "$RUN/out.txt" >&2; exit 1; }
 awk -v n="$N" -v p="$PROCS" -v s="$STEPS" -v dt="$DT" -v w="$LOOP" -v c="$PAIRS" -v r="$REPEAT" -v l="$LABEL" \
   'BEGIN { printf "liggghts,%s,%d,1,%d,%d,%s,%.6g,%.6g,,,%s,,%d\n", l, n, p, s, dt, w, n * s / w, c, r }'

@@ -151,6 +151,14 @@ bench-dem: $(OUT)/grains.h5
 	@mkdir -p $(OUT)/bench
 	BIN=$(BIN) GRAINS=$(OUT)/grains.h5 WORK=$(OUT)/bench/dem_work bash $(ROOT)/bench/dem_bench.sh $(OUT)/bench
 
+# The same collapse in idem and LIGGGHTS (issue 20): the M20 column without damping, idem's
+# analytic spheres against LIGGGHTS' spheres on the same scene, grain by grain
+# (bench/dem_cross_code.sh: dem_cross_code.csv and .png; needs liggghts and python3-h5py).
+.PHONY: bench-cross
+bench-cross: $(OUT)/assemblies/M20.h5
+	@mkdir -p $(OUT)/bench
+	BIN=$(BIN) ASSEMBLY=$< WORK=$(OUT)/bench/cross_work bash $(ROOT)/bench/dem_cross_code.sh $(OUT)/bench
+
 # CFD-iDEM (issue 7): the settling sphere's time against error, a fixed sphere's wake at Re 100 and 200, and the stability stress
 # (bench/coupling_bench.sh, ~23 min on one core), and the wall time of one wet collapse of the
 # 288-grain column (bench/wet_collapse.sh, WET_MORPH, default M01; 0.45 s simulated unless
@@ -204,7 +212,7 @@ bench-dem-step: $(OUT)/grains.h5
 	@mkdir -p $(OUT)/bench
 	BIN=$(BIN) GRAINS=$< END_TIME=$(END_TIME) CONFIG=$(CONFIG) bash $(ROOT)/bench/dem_step_convergence.sh $(OUT)/bench
 
-bench: bench-cfd bench-edt bench-stages bench-dem bench-coupling bench-wet bench-mpi bench-real bench-speed bench-dem-step
+bench: bench-cfd bench-edt bench-stages bench-dem bench-cross bench-coupling bench-wet bench-mpi bench-real bench-speed bench-dem-step
 	@echo "bench: CSV files in $(OUT)/bench"
 
 clean:
