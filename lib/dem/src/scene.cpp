@@ -116,7 +116,7 @@ const config::OptionTable<DemScene>& DemScene::options() {
       {"global_damping", &D::material, &Material::global_damping, material.spec("global_damping")},
       stiffness("rotational_damping", &Material::rotational_damping,
                 {"1/s", Range::non_negative(),
-                 "global damping of the rotation; auto: global_damping (one damping on both, as the paper)"},
+                 "global damping of the rotation; auto: global_damping (one damping on both, the paper's reading)"},
                 [](const D&) { return -1.0; }),
       config::choice("contact_law", &D::material, &Material::law, contact_laws(), material.spec("contact_law")),
       // auto: from the shapes' mean diameter, in build().

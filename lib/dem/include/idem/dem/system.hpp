@@ -28,8 +28,8 @@ struct Material {
   double normal_stiffness = 2000;   // N/m, k_n per contact node (per-node law, eq. 6)
   double shear_stiffness = 800;     // N/m, k_s = k_n / (2(1+ν)), ν = 0.25 (eq. 11)
   double global_damping = 20;       // 1/s, γ (centred form, engine.hpp), on the translation
-  // 1/s, γ_r on the rotation (the angular momentum); < 0: γ, the convention of the paper and of
-  // the level-set DEM it follows (Kawamoto et al. 2016: one global damping on both).
+  // 1/s, γ_r on the rotation (the angular momentum); < 0: γ, one global damping on both (the
+  // reading of the paper's single "global damping", and what idem did before this setting).
   double rotational_damping = -1;
   double rotation_damping() const { return rotational_damping >= 0 ? rotational_damping : global_damping; }
   ContactLaw law = ContactLaw::kPerNode;
