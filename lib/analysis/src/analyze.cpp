@@ -1,7 +1,6 @@
 #include "idem/analysis/analyze.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -102,18 +101,6 @@ std::vector<std::string> run_names(const std::vector<std::string>& paths) {
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
-// How a key is named in labels: its last component when no other key shares it, else in full.
-std::vector<std::string> key_names(const std::vector<std::string>& keys) {
-  std::vector<std::string> names;
-  for (const std::string& k : keys) {
-    const std::string leaf = k.substr(k.rfind('.') + 1);
-    int same = 0;
-    for (const std::string& other : keys) same += other.substr(other.rfind('.') + 1) == leaf;
-    names.push_back(same > 1 ? k : leaf);
-  }
-  return names;
-}
-
 // The run's value of `key` (AnalyzeOptions::keys says which value that is).
 std::string key_value(const RunData& run, const std::string& key) {
   if (run.config.empty())
@@ -133,7 +120,7 @@ std::string key_value(const RunData& run, const std::string& key) {
 }
 
 // A group's label ("dry", or "dry, global_damping=0, safety=0.5") and its tag in file names
-// ("dry", "dry_global_damping-0_safety-0.5": letters, digits and . - + only).
+// ("dry", "dry_global_damping-0_safety-0.5": config::file_safe's characters only).
 std::string group_label(const std::string& condition, const std::vector<std::string>& names,
                         const std::vector<std::string>& values) {
   std::string label = condition;
@@ -143,10 +130,7 @@ std::string group_label(const std::string& condition, const std::vector<std::str
 std::string group_tag(const std::string& condition, const std::vector<std::string>& names,
                       const std::vector<std::string>& values) {
   std::string tag = condition;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    tag += "_" + names[i] + "-";
-    for (char c : values[i]) tag += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' ? c : '_';
-  }
+  for (std::size_t i = 0; i < names.size(); ++i) tag += "_" + names[i] + "-" + config::file_safe(values[i]);
   return tag;
 }
 
@@ -210,7 +194,7 @@ AnalysisResult analyze(const std::vector<std::string>& paths, const fs::path& re
   // Check every input before any work: a wrong file fails fast and nothing is written.
   std::vector<std::string> names = run_names(paths);
   std::vector<RunData> headers;
-  const std::vector<std::string> knames = key_names(o.keys);
+  const std::vector<std::string> knames = config::short_key_names(o.keys);
   std::vector<std::vector<std::string>> values(paths.size());
   std::vector<std::string> group(paths.size()), tag(paths.size());
   std::map<std::string, std::string> group_tags;  // label -> file tag

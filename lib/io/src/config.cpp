@@ -1,6 +1,7 @@
 #include "idem/io/config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -423,6 +424,23 @@ std::string inline_yaml(const YAML::Node& value) {
 }
 
 }  // namespace
+
+std::vector<std::string> short_key_names(const std::vector<std::string>& keys) {
+  auto leaf = [](const std::string& k) { return k.substr(k.rfind('.') + 1); };
+  std::vector<std::string> names;
+  for (const std::string& k : keys) {
+    const auto same = std::count_if(keys.begin(), keys.end(), [&](const std::string& o) { return leaf(o) == leaf(k); });
+    names.push_back(same > 1 ? k : leaf(k));
+  }
+  return names;
+}
+
+std::string file_safe(const std::string& text) {
+  std::string out;
+  for (char c : text)
+    out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_' ? c : '_';
+  return out;
+}
 
 std::optional<std::string> value_text(const std::string& text, const std::string& key, const std::string& source) {
   YAML::Node node;

@@ -4,7 +4,6 @@
 #include <mpi.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
@@ -140,23 +139,15 @@ void SweepOptions::add_grid(const std::string& assignment, const std::string& so
 
 std::vector<Combination> combinations(const std::vector<GridAxis>& grid) {
   std::vector<Combination> out(1);
-  std::vector<std::string> names;
-  for (const GridAxis& a : grid) {
-    const std::string leaf = a.key.substr(a.key.rfind('.') + 1);
-    const bool shared = std::count_if(grid.begin(), grid.end(), [&](const GridAxis& b) {
-                          return b.key.substr(b.key.rfind('.') + 1) == leaf;
-                        }) > 1;
-    names.push_back(shared ? a.key : leaf);
-  }
+  std::vector<std::string> keys;
+  for (const GridAxis& a : grid) keys.push_back(a.key);
+  const std::vector<std::string> names = config::short_key_names(keys);
   for (std::size_t k = 0; k < grid.size(); ++k) {
     std::vector<Combination> next;
     for (const Combination& c : out)
       for (const std::string& v : grid[k].values) {
         Combination n = c;
-        std::string safe;
-        for (char ch : v)
-          safe += std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '+' || ch == '_' ? ch : '_';
-        n.folder += cat(n.folder.empty() ? "" : "/", names[k], "=", safe);
+        n.folder += cat(n.folder.empty() ? "" : "/", names[k], "=", config::file_safe(v));
         n.sets.push_back(cat(grid[k].key, "=", v));
         next.push_back(std::move(n));
       }

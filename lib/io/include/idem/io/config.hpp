@@ -31,6 +31,12 @@ std::string format_number(double v);
 // the key is absent. ConfigError when `text` is not YAML (`source` names it).
 std::optional<std::string> value_text(const std::string& text, const std::string& key, const std::string& source);
 
+// How dotted keys are named in labels and file names: each by its last component
+// ("global_damping"), in full when another of `keys` shares that component.
+std::vector<std::string> short_key_names(const std::vector<std::string>& keys);
+// `text` for a file name: every character but a letter, a digit, . - + _ becomes _.
+std::string file_safe(const std::string& text);
+
 // Where a key or value came from.
 struct Origin {
   std::string source;  // file path, or "--set a.b=v", or "" for a default
