@@ -368,17 +368,22 @@ void displacement(const std::filesystem::path& png, const std::vector<RunSummary
     // Room above the data for the legend: about 9 % of the panel per entry. Beyond a dry and a
     // wet series (a grid's groups), a group's runs and its fit share one entry.
     const bool compact = series.size() > 2;
+    // The lower panel of a grid's groups has no legend of its own: its colours are the upper one's.
     const double entries =
-        static_cast<double>(series.size() * (panel == 0 && !compact ? 2 : 1) + (panel == 0 ? laws.size() : 0));
+        panel == 1 && compact
+            ? 0.0
+            : static_cast<double>(series.size() * (panel == 0 && !compact ? 2 : 1) + (panel == 0 ? laws.size() : 0));
     p.y.hi += 0.1 * entries * (p.y.hi - p.y.lo);
     p.xlabel = "mean sphericity S (Krumbein)";
     p.ylabel = panel == 0 ? "x#ddisp#u = mean(x − x#d0#u)/d" : "z#ddisp#u = mean(z#d0#u − z)/d";
-    p.title = panel == 0 ? "horizontal displacement and the fit x#ddisp#u = β e#uαS#d" : "vertical displacement (drop)";
+    p.title = panel == 0 ? "horizontal displacement and the fit x#ddisp#u = β e#uαS#d"
+              : compact  ? "vertical displacement (drop); colours as above"
+                         : "vertical displacement (drop)";
     fig.panel(p);
     std::vector<plot::LegendEntry> legend;
     for (const auto& g : series) {
       group_markers(fig, p, runs, g, [&](const RunSummary& r) { return panel == 0 ? r.x_disp : r.z_disp; },
-                    label_points, legend, panel == 1 || !compact);
+                    label_points, legend, !compact);
       if (panel == 0) {
         const std::string symbol = compact ? condition_symbol(g.condition) : "";
         auto it = fits.find(g.group);
@@ -407,7 +412,7 @@ void displacement(const std::filesystem::path& png, const std::vector<RunSummary
         legend.push_back({cat("the paper, ", law->condition, ": β = ", sig(law->beta), ", α = ", sig(law->alpha)),
                           plot::kBlack, true, style, ""});
       }
-    fig.legend(legend, "tl", 0.8);
+    if (!legend.empty()) fig.legend(legend, "tl", 0.8);
   }
   fig.finish();
 }
