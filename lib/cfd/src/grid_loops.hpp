@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include <array>
+#include <cstddef>
 
 namespace idem::cfd::detail {
 
@@ -23,6 +24,18 @@ void parallel_box(const std::array<int, 3>& lo, const std::array<int, 3>& hi, F 
   tbb::parallel_for(lo[2], hi[2], [&](int k) {
     for (int j = lo[1]; j < hi[1]; ++j)
       for (int i = lo[0]; i < hi[0]; ++i) f(i, j, k);
+  });
+}
+
+// Calls row(m0, count) for each x row of the box, z planes in parallel: m0 = index(lo[0], j, k)
+// the row's first value in the padded layout, count = hi[0] − lo[0] values along x (for the
+// loops that vectorise along a row).
+template <class Index, class Row>
+void parallel_rows(const std::array<int, 3>& lo, const std::array<int, 3>& hi, Index index, Row row) {
+  if (hi[0] <= lo[0] || hi[1] <= lo[1] || hi[2] <= lo[2]) return;
+  const int count = hi[0] - lo[0];
+  tbb::parallel_for(lo[2], hi[2], [&](int k) {
+    for (int j = lo[1]; j < hi[1]; ++j) row(index(lo[0], j, k), count);
   });
 }
 

@@ -81,13 +81,8 @@ void FluidSolver::project_with(double tau) {
     if (hi[0] <= lo[0] || hi[1] <= lo[1] || hi[2] <= lo[2]) continue;
     double* ud = u.data();
     const double* pd = p_.data();
-    const int count = hi[0] - lo[0];
-    tbb::parallel_for(lo[2], hi[2], [&](int k) {
-      for (int j = lo[1]; j < hi[1]; ++j) {
-        const std::ptrdiff_t m0 = u.index(lo[0], j, k);
-        gradient_row(ud + m0, pd + m0, s, f, count);
-      }
-    });
+    detail::parallel_rows(lo, hi, [&](int i, int j, int k) { return u.index(i, j, k); },
+                          [&](std::ptrdiff_t m0, int count) { gradient_row(ud + m0, pd + m0, s, f, count); });
     if (periodic_[c]) {
       std::array<int, 3> plo{0, 0, 0}, phi = n_;
       phi[c] = 1;

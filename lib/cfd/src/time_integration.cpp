@@ -73,10 +73,8 @@ void FluidSolver::predict(int stage, double dt) {
     // At stage 0, ζ = 0 multiplies r_prev_, which is always finite (zero at first; a step
     // that makes it non-finite ends the run), so it needs no clearing.
     const Field& u = u_[c];
-    const int count = hi[0] - lo[0];
-    tbb::parallel_for(lo[2], hi[2], [&](int k) {
-      for (int j = lo[1]; j < hi[1]; ++j) row(K, u.index(lo[0], j, k), count);
-    });
+    detail::parallel_rows(lo, hi, [&](int i, int j, int k) { return u.index(i, j, k); },
+                          [&](std::ptrdiff_t m0, int count) { row(K, m0, count); });
     if (implicit_) solve_viscous(c, 0.5 * K.alpha * dt * options_.kinematic_viscosity);
   }
   for (int c = 0; c < 3; ++c)
@@ -139,14 +137,11 @@ void FluidSolver::solve_viscous(int c, double beta) {
   // u* = u + δ
   double* next = d.data();
   const double* cur = u.data();
-  const int count = hi[0] - lo[0];
-  tbb::parallel_for(lo[2], hi[2], [&](int k) {
-    for (int j = lo[1]; j < hi[1]; ++j) {
-      const std::ptrdiff_t m0 = u.index(lo[0], j, k);
+  detail::parallel_rows(lo, hi, [&](int i, int j, int k) { return u.index(i, j, k); },
+                        [&](std::ptrdiff_t m0, int count) {
 #pragma GCC ivdep
-      for (int i = 0; i < count; ++i) next[m0 + i] += cur[m0 + i];
-    }
-  });
+                          for (int i = 0; i < count; ++i) next[m0 + i] += cur[m0 + i];
+                        });
 }
 
 double FluidSolver::courant_number(double dt) const {
