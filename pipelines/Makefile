@@ -6,6 +6,7 @@
 #   make -C pipelines wet-sweep   M01..M20 dry and wet collapses, then analyze with both side by side
 #   make -C pipelines mpi-sweep   the same runs and analyze over MPI ranks (NP, MPIRUN_FLAGS; issue 8)
 #   make -C pipelines grid-sweep  the runs for every combination of GRID's settings, then analyze
+#   make -C pipelines dry-law-study  what sets the dry law: each setting family against the defaults
 #   make -C pipelines bench       benchmarks writing CSV files into $(OUT)/bench
 #
 # Variables: SAMPLE (CT slices), VOXEL_SIZE (m), OUT (output folder), MORPHS (e.g. "1 10 20",
@@ -97,6 +98,18 @@ mpi-sweep: assemblies
 #   make -C pipelines grid-sweep MORPHS="1 10 20" CONDITIONS=dry \
 #     GRID="scene.material.global_damping=[0,5,10,20] simulate.safety=[0.25,0.5]"
 # Finished runs are kept, so a stopped grid sweep resumes.
+#
+# What sets the dry collapse law (issue 20; bench/dry_law_study.sh lists the families): the
+# column's members STUDY_MORPHS run dry for every setting family (FAMILIES, default all) against
+# the defaults, over NP ranks; $(OUT)/study/study.csv, study_fit.csv and study.png. Resumable.
+STUDY_MORPHS ?= 1 10 20
+FAMILIES ?=
+.PHONY: dry-law-study
+dry-law-study:
+	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) MORPHS="$(STUDY_MORPHS)" assemblies
+	BIN=$(BIN) CONFIG=$(CONFIG) MORPHS="$(STUDY_MORPHS)" NP=$(NP) THREADS=$(MPI_THREADS) END_TIME=$(END_TIME) \
+	  MPIRUN=$(MPIRUN) MPIRUN_FLAGS="$(MPIRUN_FLAGS)" bash $(ROOT)/bench/dry_law_study.sh $(OUT) $(FAMILIES)
+
 GRID ?=
 .PHONY: grid-sweep
 grid-sweep: assemblies

@@ -1,7 +1,8 @@
 # simulate acts on every setting it accepts, or refuses it with the reason: a coupling setting on a
 # dry run and a DEM setting on a fluid run are refused (naming the key and where it was given);
 # on an assembly run the scene.material keys given override the assembly's material, act on the
-# run, and are recorded in the run file; the run file's configuration holds only the sections
+# run, and are recorded in the run file, and so are the walls' friction and release time set by
+# name (scene.wall_friction, scene.wall_release_time); the run file's configuration holds only the sections
 # that acted; an output beyond simulate.max_output_size is refused before the run starts.
 source "$(dirname "$0")/lib.sh"
 scenes="$SRC/configs/scenes"
@@ -51,6 +52,23 @@ else fail "/parameters/overrides lacks the override"; fi
 if h5diff -q plain.h5 override.h5 /particles/grains/velocity/value /particles/grains/velocity/value; then
   fail "the override did not change the grains' motion"
 else pass "the override changes the grains' motion"; fi
+# The assembly's walls by name: smooth side walls and a gate that opens at 0.01 s.
+run "$BIN/simulate" asm/M20.h5 "${short[@]}" --set 'scene.wall_friction.side_*=0' \
+  --set scene.wall_release_time.gate=0.01 -o walls.h5
+expect_rc 0 "the assembly's walls set by name"
+expect_err "override: scene.wall_friction.side_*: 0 on side_y0, side_y1 (was 0.25, 0.25)" "the side walls' friction is logged"
+expect_err "override: scene.wall_release_time.gate: 0.01 on gate (was 0)" "the gate's release is logged"
+if h5dump -d /parameters/wall_friction walls.h5 | grep -q "(0): 0.25, 0.25, 0, 0, 0.25"; then
+  pass "/parameters/wall_friction holds the friction that acted on each wall"
+else fail "/parameters/wall_friction: $(h5dump -d /parameters/wall_friction walls.h5 | grep '(0)')"; fi
+if h5dump -d /parameters/wall_release_time walls.h5 | grep -q "(0): -1, -1, -1, -1, 0.01"; then pass "the gate opens at 0.01 s"
+else fail "/parameters/wall_release_time: $(h5dump -d /parameters/wall_release_time walls.h5 | grep '(0)')"; fi
+if h5diff -q plain.h5 walls.h5 /particles/grains/velocity/value /particles/grains/velocity/value; then
+  fail "the gate's later opening did not change the grains' motion"
+else pass "the gate's later opening changes the grains' motion"; fi
+run "$BIN/simulate" asm/M20.h5 "${short[@]}" --set scene.wall_friction.sides=0 -o bad.h5
+expect_rc 1 "a wall name the assembly does not have"
+expect_err "scene.wall_friction.sides: matches no wall (walls: floor, back, side_y0, side_y1, gate)" "the walls are listed"
 run "$BIN/simulate" asm/M20.h5 "${short[@]}" --set 'scene.grains=[]' -o bad.h5
 expect_rc 1 "scene.grains on an assembly run"
 expect_err "brings its own grains" "an assembly's own grains are the reason"

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -41,6 +42,9 @@ const config::OptionTable<AssembleOptions>& AssembleOptions::options() {
           {"layers", &O::layers, {"", Range::closed(1, 10000), "grains along z"}},
           {"mean_diameter", &O::mean_diameter, {"m", Range::positive(), "mean equivalent diameter after scaling"}},
           {"clearance", &O::clearance, {"", Range::closed(0, 2), "cell = (1 + clearance) x the largest bounding diameter"}},
+          {"channel_gap", &O::channel_gap,
+           {"d", Range::non_negative(),
+            "gap between the side walls, in mean diameters; 0: (1 + clearance) x the widest grain across"}},
           {"members", &O::members, {"", Range::closed(2, 100), "length of the morphology series"}},
           {"morphologies", &O::morphologies, {"", Range::at_least(1), "members to write; empty: all"}},
           {"blend_exponent", &O::blend_exponent, {"", Range::positive(), "t_k = ((k-1)/(members-1))^p"}},
@@ -245,6 +249,19 @@ std::vector<io::Assembly> build_series(const std::string& grains_h5, const Assem
           g.centroid.setZero();
           g.orientation = Eigen::Quaterniond::Identity();
         }
+        // The imaged grains keep their level sets, and their nodes unless grains.h5 placed them
+        // for another spacing than assemble.node_spacing (edt_build.node_spacing differs).
+        std::atomic<int> replaced{0};
+        tbb::parallel_for(size_t(0), distinct.size(), [&](size_t j) {
+          levelset::GrainShape& g = member[j];
+          const double spacing = o.node_spacing * g.equivalent_diameter;
+          if (levelset::node_count_for_spacing(g.morphology.surface_area, spacing) == g.nodes.position.size()) return;
+          guarded(j, 1, [&] { levelset::replace_nodes(g, spacing, shape_options(j).seed, shape_options(j).nodes); });
+          ++replaced;
+        });
+        if (replaced > 0)
+          log::info("assemble: M01: the nodes of ", replaced.load(), " of ", distinct.size(),
+                    " grains placed again for assemble.node_spacing ", o.node_spacing, " (grains.h5 has them at another)");
         continue;
       }
       member.resize(distinct.size());
@@ -347,7 +364,14 @@ std::vector<io::Assembly> build_series(const std::string& grains_h5, const Assem
     }
   double gy = 0;
   for (size_t i = 0; i < count; ++i) gy = std::max(gy, box_hi[i].y() - box_lo[i].y());
-  gy *= 1 + o.clearance;
+  if (o.channel_gap > 0) {
+    if (o.channel_gap * o.mean_diameter < gy)
+      throw ConfigError(cat("assemble.channel_gap: ", o.channel_gap, " d is narrower than the widest grain across the "
+                            "channel (", gy / o.mean_diameter, " d, in some member of the series); give at least that"));
+    gy = o.channel_gap * o.mean_diameter;
+  } else {
+    gy *= 1 + o.clearance;
+  }
   std::vector<Eigen::Vector3d> cell(count);
   double z = 0, width = 0;
   for (int row = 0; row < o.layers; ++row) {

@@ -56,12 +56,13 @@ inline Eigen::Vector3d shear_force(Eigen::Vector3d fs, const Eigen::Vector3d& n,
 }
 
 // The analytic sphere paths' single contact: a linear spring k_n·δ along n (the normal into
-// grain a), its tangential spring (history key 0) at relative velocity v_rel. Sets r's history,
-// contact count, overlap and elastic energy; returns the force on grain a.
-Eigen::Vector3d single_spring(const Material& m, const Eigen::Vector3d& n, double overlap, const Eigen::Vector3d& v_rel,
-                              double dt, HistoryCursor& cursor, int grain_a, PairResult& r) {
+// grain a), its tangential spring (history key 0) at relative velocity v_rel, capped by μ = mu.
+// Sets r's history, contact count, overlap and elastic energy; returns the force on grain a.
+Eigen::Vector3d single_spring(const Material& m, double mu, const Eigen::Vector3d& n, double overlap,
+                              const Eigen::Vector3d& v_rel, double dt, HistoryCursor& cursor, int grain_a,
+                              PairResult& r) {
   const Eigen::Vector3d f_n = m.normal_stiffness * overlap * n;
-  const Eigen::Vector3d f_s = shear_force(cursor.find(0), n, v_rel, m.shear_stiffness, dt, m.friction, f_n.norm());
+  const Eigen::Vector3d f_s = shear_force(cursor.find(0), n, v_rel, m.shear_stiffness, dt, mu, f_n.norm());
   r.history.entries.push_back({0, {f_s.x(), f_s.y(), f_s.z()}});
   r.contact_nodes = 1;
   r.min_phi = -overlap;
@@ -229,12 +230,13 @@ PairResult ContactModel::evaluate(const System& sys, const Pair& pair, double dt
       if (overlap <= 0) return r;
       const Eigen::Vector3d ra = -(R - 0.5 * overlap) * w.normal;
       const Eigen::Vector3d v_rel = A.velocity + A.angular_velocity.cross(ra) - w.velocity;
-      const Eigen::Vector3d f = single_spring(m, w.normal, overlap, v_rel, dt, cursor, pair.a, r);
+      const Eigen::Vector3d f = single_spring(m, w.coulomb(m), w.normal, overlap, v_rel, dt, cursor, pair.a, r);
       r.force_a = f;
       r.torque_a = ra.cross(f);
       return r;
     }
     const Eigen::Vector3d nb = A.rotation.transpose() * w.normal;
+    const double mu = w.coulomb(m);
     auto node = [&](int i) {
       const double phi = dist + sa.nodes[i].dot(nb);
       if (phi >= 0) return;
@@ -244,7 +246,7 @@ PairResult ContactModel::evaluate(const System& sys, const Pair& pair, double dt
       const Eigen::Vector3d ra = A.rotation * sa.nodes[i];
       const Eigen::Vector3d v_rel = A.velocity + A.angular_velocity.cross(ra) - w.velocity;
       const std::uint32_t key = static_cast<std::uint32_t>(i);
-      const Eigen::Vector3d f_s = shear_force(cursor.find(key), w.normal, v_rel, k.ks, dt, m.friction, f_n.norm());
+      const Eigen::Vector3d f_s = shear_force(cursor.find(key), w.normal, v_rel, k.ks, dt, mu, f_n.norm());
       r.history.entries.push_back({key, {f_s.x(), f_s.y(),
                                          f_s.z()}});
       const Eigen::Vector3d f = f_n + f_s;
@@ -276,7 +278,7 @@ PairResult ContactModel::evaluate(const System& sys, const Pair& pair, double dt
     const Eigen::Vector3d p = A.position - n * (*sa.sphere_radius - 0.5 * overlap);
     const Eigen::Vector3d ra = p - A.position, rb = p - B.position;
     const Eigen::Vector3d v_rel = A.velocity + A.angular_velocity.cross(ra) - B.velocity - B.angular_velocity.cross(rb);
-    const Eigen::Vector3d f = single_spring(m, n, overlap, v_rel, dt, cursor, pair.a, r);
+    const Eigen::Vector3d f = single_spring(m, m.friction, n, overlap, v_rel, dt, cursor, pair.a, r);
     r.force_a = f;
     r.torque_a = ra.cross(f);
     r.force_b = -f;

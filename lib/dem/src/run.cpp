@@ -420,15 +420,20 @@ void Runner::write_into(io::H5mdWriter& w, const RunMetadata& meta) const {
   p.write("grain_mass", mass, {"kg"});
   p.write("grain_diameter", diameter, {"m"});
   std::vector<std::array<double, 3>> wp, wn;
-  std::vector<double> wr;
+  std::vector<double> wr, wf;
+  std::vector<std::string> names;
   for (const auto& wall : sys_.walls) {
     wp.push_back({wall.point.x(), wall.point.y(), wall.point.z()});
     wn.push_back({wall.normal.x(), wall.normal.y(), wall.normal.z()});
     wr.push_back(wall.release_time);
+    wf.push_back(wall.coulomb(sys_.material));
+    names.push_back(wall.name);
   }
   p.write("wall_point", wp, {"m"});
   p.write("wall_normal", wn, {"1"});
   p.write("wall_release_time", wr, {"s"});
+  p.write("wall_friction", wf, {"1"});
+  if (!names.empty()) p.write_strings("wall_name", names);
 }
 
 // ------------------------------------------------------------------------------ checkpoints

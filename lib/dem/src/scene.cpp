@@ -177,6 +177,39 @@ const config::OptionTable<DemScene>& DemScene::options() {
       [](const D& d, const std::string& path) {
         for (size_t i = 0; i < d.walls.size(); ++i) WallSpec::options().check(d.walls[i], cat(path, "[", i, "]"));
       });
+  // Maps of wall name (or prefix*) to a value; which walls they match is known only with the
+  // system (apply_wall_settings).
+  auto wall_map = [](const char* key, std::vector<WallSetting> D::*member, config::Spec spec) {
+    return config::Option<D>(
+        key, spec,
+        [member, spec](Section& scene, const std::string& k, D& d) {
+          if (!scene.has(k)) return;
+          if (!scene.is_map(k)) scene.fail(k, cat("expected a map of wall names to values, e.g. {side_*: 0.1}"));
+          Section m = scene.section(k, spec.doc);
+          for (const std::string& name : m.user_keys()) {
+            if (name == "*" || name.find('*') < name.size() - 1)
+              m.fail(name, "a wall's name, or a prefix ending in '*' (side_*)");
+            WallSetting w;
+            w.pattern = name;
+            m.read(name, w.value, spec);
+            (d.*member).push_back(w);
+          }
+        },
+        [member, spec](const D& d, const std::string& path) {
+          for (const WallSetting& w : d.*member) {
+            if (w.pattern.empty() || w.pattern == "*" || w.pattern.find('*') < w.pattern.size() - 1)
+              throw ConfigError(cat(path, ".", w.pattern, ": a wall's name, or a prefix ending in '*' (side_*)"));
+            if (!spec.range.contains(w.value)) throw ConfigError(cat(path, ".", w.pattern, ": ", config::out_of_range(w.value, spec)));
+          }
+        });
+  };
+  static const config::Option<D> wall_friction =
+      wall_map("wall_friction", &D::wall_friction,
+               {"", Range::non_negative(),
+                "Coulomb friction between the grains and the walls named (NAME or PREFIX*: mu); others: the material's"});
+  static const config::Option<D> wall_release_time =
+      wall_map("wall_release_time", &D::wall_release_time,
+               {"s", Range::non_negative(), "when the walls named stop acting, as a gate (NAME or PREFIX*: s)"});
   static const config::OptionTable<D> table{
       {
           {"gravity", &D::gravity, {"m/s^2", {}, "gravitational acceleration"}},
@@ -185,6 +218,8 @@ const config::OptionTable<DemScene>& DemScene::options() {
           shapes,
           grains,
           walls,
+          wall_friction,
+          wall_release_time,
       },
       {
           config::Rule<D>([](const D& d) -> config::Problem {
@@ -349,7 +384,38 @@ System DemScene::build() const {
   }
   sys.assign_mass_properties();
   for (size_t i = 0; i < grains.size(); ++i) sys.grains[i].set_angular_velocity(vec(grains[i].angular_velocity));
+  for (const std::string& line : apply_wall_settings(sys)) log::info("walls: ", line);
   return sys;
+}
+
+std::vector<std::string> DemScene::apply_wall_settings(System& sys) const {
+  std::vector<std::string> lines;
+  auto apply = [&](const char* key, const std::vector<WallSetting>& settings, auto field, auto current) {
+    for (const WallSetting& s : settings) {
+      const bool prefix = !s.pattern.empty() && s.pattern.back() == '*';
+      const std::string stem = prefix ? s.pattern.substr(0, s.pattern.size() - 1) : s.pattern;
+      std::vector<std::string> names, was;
+      for (Wall& w : sys.walls) {
+        if (prefix ? w.name.rfind(stem, 0) != 0 : w.name != stem) continue;
+        names.push_back(w.name);
+        was.push_back(config::format_number(current(w)));
+        field(w) = s.value;
+      }
+      if (names.empty()) {
+        std::vector<std::string> all;
+        for (const Wall& w : sys.walls) all.push_back(w.name);
+        throw ConfigError(cat("scene.", key, ".", s.pattern, ": matches no wall",
+                              all.empty() ? std::string(" (there are none)") : cat(" (walls: ", join(all), ")")));
+      }
+      lines.push_back(cat("scene.", key, ".", s.pattern, ": ", config::format_number(s.value), " on ", join(names), " (was ",
+                          join(was), ")"));
+    }
+  };
+  apply("wall_friction", wall_friction, [](Wall& w) -> double& { return w.friction; },
+        [&](const Wall& w) { return w.coulomb(sys.material); });
+  apply("wall_release_time", wall_release_time, [](Wall& w) -> double& { return w.release_time; },
+        [](const Wall& w) { return w.release_time; });
+  return lines;
 }
 
 }  // namespace idem::dem

@@ -110,8 +110,13 @@ Assembly read_assembly(const std::string& path) {
   auto release = w.read<double>("release_time", nullptr, 1);
   if (normal.size() != point.size() || vel.size() != point.size() || release.size() != point.size())
     throw SchemaError(cat(path, ": /walls columns disagree on the wall count"));
+  // Names: the `names` attribute assemble-column writes (floor, back, side_y0, side_y1, gate).
+  std::vector<std::string> names;
+  if (w.has_attr("names")) names = w.attr_strings("names");
+  if (!names.empty() && names.size() != point.size())
+    throw SchemaError(cat(path, ": /walls attribute 'names' has ", names.size(), " names for ", point.size(), " walls"));
   for (size_t k = 0; k < point.size(); ++k)
-    a.walls.push_back({cat("wall ", k), point[k], normal[k], vel[k], release[k]});
+    a.walls.push_back({names.empty() ? cat("wall ", k) : names[k], point[k], normal[k], vel[k], release[k]});
   const h5::Group m = root.group("material");
   auto get = [&](const char* name) {
     auto v = m.read<double>(name);

@@ -778,6 +778,7 @@ class Checker {
         const long w = wp && wp->size() == 2 ? static_cast<long>((*wp)[0]) : kAny;
         dataset(p + "/wall_normal", Kind::kReal, {w, 3}, "1");
         dataset(p + "/wall_release_time", Kind::kReal, {w}, "s");
+        if (exists(p + "/wall_friction")) dataset(p + "/wall_friction", Kind::kReal, {w}, "1");
       }
     }
     // The fluid.

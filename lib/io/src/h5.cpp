@@ -356,6 +356,26 @@ std::string Group::attr_string(const std::string& name, const std::string& objec
   return s;
 }
 
+std::vector<std::string> Group::attr_strings(const std::string& name, const std::string& object) const {
+  Id obj = open_object(object);
+  if (H5Aexists(obj.get(), name.c_str()) <= 0)
+    throw SchemaError(cat(where(object), ": missing attribute '", name, "'"));
+  Id a(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
+  Id ftype(H5Aget_type(a.get()), H5Tclose);
+  if (H5Tget_class(ftype.get()) != H5T_STRING || H5Tis_variable_str(ftype.get()) <= 0)
+    throw SchemaError(cat(where(object), ": attribute '", name, "' is not a list of variable-length strings"));
+  Id space(H5Aget_space(a.get()), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  std::vector<char*> p(n > 0 ? static_cast<size_t>(n) : 0, nullptr);
+  Id type = vlen_string_type();
+  if (!p.empty() && H5Aread(a.get(), type.get(), p.data()) < 0)
+    throw IoError(cat("cannot read attribute '", name, "' on ", where(object)));
+  std::vector<std::string> out;
+  for (char* c : p) out.emplace_back(c ? c : "");
+  if (!p.empty()) H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, p.data());
+  return out;
+}
+
 std::vector<double> Group::attr_doubles(const std::string& name, const std::string& object) const {
   Id obj = open_object(object);
   if (H5Aexists(obj.get(), name.c_str()) <= 0)

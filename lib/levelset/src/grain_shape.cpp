@@ -21,6 +21,17 @@ namespace idem::levelset {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
+// Step 8's nodes: the count for `spacing` on `area`, placed among dense samples of `tris` (kept
+// in `samples` for the morphology). NumericalError naming `where` when too few samples converge.
+SurfaceNodes nodes_for_spacing(const Grid& phi, const std::vector<Triangle>& tris, double area, double spacing,
+                               std::uint64_t seed, const NodeOptions& options, const char* where,
+                               std::vector<Eigen::Vector3d>& samples) {
+  const size_t nodes = node_count_for_spacing(area, spacing);
+  samples = sample_surface(phi, tris, nodes * static_cast<size_t>(options.samples_per_node), seed, options);
+  if (samples.size() < nodes) throw NumericalError(cat(where, ": too few surface samples converged onto phi = 0"));
+  return place_nodes(phi, samples, nodes, tris, options);
+}
+
 // Calls fn(i, j, k, value) for every node of a field.
 template <class F>
 void for_each_node(const SampledField& f, F&& fn) {
@@ -227,11 +238,8 @@ GrainShape build_shape_voxels(const Array3<std::uint8_t>& mask, const std::array
   const std::vector<Triangle> tris = zero_level_triangles(bf);
   const double area = total_area(tris);
   if (!(area > 0)) throw NumericalError("build_shape: the level set has no zero surface");
-  const size_t nodes = node_count_for_spacing(area, out.node_spacing);
-  const std::vector<Eigen::Vector3d> samples =
-      sample_surface(out.phi, tris, nodes * static_cast<size_t>(opt.nodes.samples_per_node), opt.seed, opt.nodes);
-  if (samples.size() < nodes) throw NumericalError("build_shape: too few surface samples converged onto phi = 0");
-  out.nodes = place_nodes(out.phi, samples, nodes, tris, opt.nodes);
+  std::vector<Eigen::Vector3d> samples;
+  out.nodes = nodes_for_spacing(out.phi, tris, area, out.node_spacing, opt.seed, opt.nodes, "build_shape", samples);
   Morphology& mo = out.morphology;
   mo.surface_area = area;
   mo.sphericity_krumbein = krumbein_sphericity(out.axes);
@@ -300,6 +308,16 @@ Array3<std::uint8_t> resample_mask(const Array3<std::uint8_t>& mask, const std::
 }
 
 }  // namespace
+
+void replace_nodes(GrainShape& g, double spacing, std::uint64_t seed, const NodeOptions& options) {
+  if (!(spacing > 0) || !std::isfinite(spacing)) throw NumericalError(cat("replace_nodes: spacing ", spacing, " must be > 0"));
+  const std::vector<Triangle> tris = zero_level_triangles(field_of(g.phi));
+  const double area = total_area(tris);
+  if (!(area > 0)) throw NumericalError("replace_nodes: the level set has no zero surface");
+  std::vector<Eigen::Vector3d> samples;
+  g.nodes = nodes_for_spacing(g.phi, tris, area, spacing, seed, options, "replace_nodes", samples);
+  g.node_spacing = spacing;
+}
 
 GrainShape scale_shape(const GrainShape& g, double f) {
   if (!(f > 0) || !std::isfinite(f)) throw NumericalError(cat("scale_shape: factor ", f, " must be > 0"));

@@ -94,7 +94,7 @@ void SimulateOptions::read(Section& root, const std::vector<std::string>& inputs
     refuse_others(s, {"end_time", "time_step", "output_interval", "max_output_size"},
                   cat("a DEM setting: ", what, " has no grains, so it would not act"));
     refuse_section(root, "coupling", cat("the coupling of grains to a fluid: ", what, " has no grains to couple"));
-    for (const char* key : {"material", "shapes", "walls", "level_sets"})
+    for (const char* key : {"material", "shapes", "walls", "wall_friction", "wall_release_time", "level_sets"})
       refuse_section(sc, key, cat("a setting of the grains: ", what, " has none, so it would not act"));
     sc.read("gravity", scene.gravity, dem::DemScene::options().spec("gravity"));
   } else {
@@ -290,6 +290,10 @@ void run_simulate(const SimulateOptions& o, io::Context& ctx) {
     const auto& g = o.scene.gravity;
     dem::System system = dem::system_from_assembly(assembly, Eigen::Vector3d(g[0], g[1], g[2]));
     apply_material_overrides(system, o, meta);
+    for (const std::string& line : o.scene.apply_wall_settings(system)) {
+      meta.overrides.push_back(line);
+      log::info("override: ", line);
+    }
     log::info("assembly M", assembly.morphology, ": mean sphericity ", assembly.mean_sphericity, ", friction ",
               system.material.friction);
     meta.morphology = assembly.morphology;

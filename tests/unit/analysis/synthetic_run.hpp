@@ -24,6 +24,7 @@ struct SyntheticRun {
   bool parameters = true;  // write /parameters
   std::string config;      // the root attribute `config` (the resolved YAML of the run)
   std::vector<std::string> overrides;  // /parameters/overrides when non-empty
+  double release_time = -1;  // s, of the one wall (a gate when >= 0; < 0: permanent)
 
   size_t grains() const { return mass.size(); }
   // A column of `n` grains of diameter `d` (density 2500) side by side along x, at rest at t = 0.
@@ -84,7 +85,7 @@ inline void write_run(const std::filesystem::path& path, const SyntheticRun& r) 
     p.write("grain_diameter", r.diameter, {"m"});
     p.write("wall_point", std::vector<std::array<double, 3>>{{0, 0, 0}}, {"m"});
     p.write("wall_normal", std::vector<std::array<double, 3>>{{0, 0, 1}}, {"1"});
-    p.write("wall_release_time", std::vector<double>{-1.0}, {"s"});
+    p.write("wall_release_time", std::vector<double>{r.release_time}, {"s"});
     if (!r.overrides.empty()) p.write_strings("overrides", r.overrides);
   }
   w.commit();

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "idem/analysis/analyze.hpp"
+#include "idem/analysis/measures.hpp"
 #include "idem/analysis/paraview.hpp"
 #include "idem/analysis/run_data.hpp"
 #include "idem/core/error.hpp"
@@ -132,6 +133,52 @@ TEST(RunFile, ReadsWhatSimulateWrites) {
   const double vx = 1.5 * 0.8e-3 / 0.1;
   EXPECT_NEAR(q.kinetic_energy_x[4], 0.5 * s.mass[0] * vx * vx, 1e-12 * s.mass[0] * vx * vx);
   EXPECT_EQ(q.kinetic_energy_x[10], 0.0);
+}
+
+// A column first settled behind its gate (scene.wall_release_time.gate): the analysis starts at
+// the opening. Frames before it are dropped, times count from it, and displacements are measured
+// from the column as it stood then. Exact by construction (1e-12: rounding of d-units).
+TEST(RunFile, ACollapseIsMeasuredFromTheGatesOpening) {
+  const fs::path dir = scratch("settled");
+  const double d = 1e-3;
+  test::SyntheticRun run = test::SyntheticRun::row(2, d);
+  run.release_time = 0.2;
+  std::vector<std::array<double, 3>> settled = run.position[0], moved;
+  for (auto& x : settled) x[2] -= 0.25 * d;  // settling: a quarter diameter down, before the opening
+  run.add_frame(0.1, settled);
+  run.add_frame(0.2, settled);
+  moved = settled;
+  moved[1][0] += 2 * d;  // the collapse: one grain two diameters along x
+  moved[1][2] -= 0.5 * d;
+  run.add_frame(0.5, moved);
+  run.energy_time = {0.0, 0.1, 0.2, 0.3, 0.5};
+  run.energy_x = {0, 0, 0, 1e-9, 0};
+  run.energy_z = {0, 5e-10, 0, 0, 0};
+  test::write_run(dir / "M01_dry.h5", run);
+  const RunData r = read_run((dir / "M01_dry.h5").string());
+  EXPECT_DOUBLE_EQ(r.collapse_start, 0.2);
+  ASSERT_EQ(r.frames(), 2u);
+  EXPECT_NEAR(r.frame_time[0], 0.0, 1e-15);
+  EXPECT_NEAR(r.frame_time[1], 0.3, 1e-15);
+  ASSERT_EQ(r.energy_time.size(), 3u);
+  EXPECT_NEAR(r.energy_time[1], 0.1, 1e-15);
+  EXPECT_EQ(r.kinetic_energy_x[1], 1e-9);
+  const RunSummary s = summarize(r);
+  EXPECT_NEAR(s.x_disp, 1.0, 1e-12);   // (0 + 2) / 2, not counting the settling
+  EXPECT_NEAR(s.z_disp, 0.25, 1e-12);  // (0 + 0.5) / 2
+  EXPECT_EQ(read_run_header((dir / "M01_dry.h5").string()).frames(), 2u);
+
+  // A run that ends before its gate opens has no collapse to measure.
+  test::SyntheticRun early = test::SyntheticRun::row(2, d);
+  early.release_time = 0.2;
+  early.add_frame(0.1, settled);
+  test::write_run(dir / "early.h5", early);
+  try {
+    read_run((dir / "early.h5").string());
+    ADD_FAILURE() << "a run that ends before the release was read";
+  } catch (const SchemaError& e) {
+    EXPECT_NE(std::string(e.what()).find("before its gate opens"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RunFile, WhatIsNotARunIsRefused) {

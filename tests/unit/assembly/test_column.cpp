@@ -7,6 +7,7 @@
 #include <string>
 
 #include "idem/assembly/column.hpp"
+#include "idem/core/error.hpp"
 #include "idem/core/random.hpp"
 #include "idem/dem/engine.hpp"
 #include "idem/dem/scene.hpp"
@@ -102,6 +103,37 @@ TEST(Series, TheColumnStartsWithoutContactsInsideItsWallsAndBehindTheGate) {
     EXPECT_EQ(a.walls[4].release_time, 0.0);  // the gate opens at t = 0
     EXPECT_EQ(a.grain_shape.size(), 12u);
     EXPECT_EQ(a.morphology == 1 ? 0.0 : 1.0, a.blend);
+  }
+}
+
+// assemble.channel_gap sets the side walls' gap in mean diameters, the grains centred between
+// them; narrower than the widest grain across, it is refused. assemble.node_spacing acts on
+// every member, M01 (whose level sets come from grains.h5) included: halving the spacing
+// gives about 4 times the nodes (N = A / (√3/2 s²), rounded per grain: 3.5-4.5 allows that).
+TEST(Series, TheChannelGapAndTheNodeSpacingActOnEveryMember) {
+  auto o = small_column();
+  o.morphologies = {1, 20};
+  const auto base = assembly::build_series(sample_grains(), o);
+  auto wide = o;
+  wide.channel_gap = 2.0;
+  wide.node_spacing = 0.05;
+  const auto series = assembly::build_series(sample_grains(), wide);
+  ASSERT_EQ(series.size(), base.size());
+  for (std::size_t m = 0; m < series.size(); ++m) {
+    const auto& a = series[m];
+    EXPECT_NEAR(a.walls[3].point[1], 2.0 * wide.mean_diameter, 1e-15);  // side_y1
+    for (const auto& p : a.position) EXPECT_NEAR(p[1], wide.mean_diameter, 0.3 * wide.mean_diameter);
+    std::size_t n_base = base[m].shapes.node_position.size(), n_fine = a.shapes.node_position.size();
+    EXPECT_GT(static_cast<double>(n_fine) / n_base, 3.5) << "M" << a.morphology;
+    EXPECT_LT(static_cast<double>(n_fine) / n_base, 4.5) << "M" << a.morphology;
+  }
+  auto narrow = o;
+  narrow.channel_gap = 0.5;
+  try {
+    assembly::build_series(sample_grains(), narrow);
+    ADD_FAILURE() << "a channel narrower than its grains was built";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("narrower than the widest grain"), std::string::npos) << e.what();
   }
 }
 

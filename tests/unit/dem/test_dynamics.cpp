@@ -160,8 +160,9 @@ TEST(Dynamics, TorqueFreeBodyConservesAngularMomentumAndFlipsAboutTheIntermediat
 namespace {
 // A box resting on an incline of angle θ; returns its velocity along the slope at `time`/2 and
 // at `time`; `creep` gets the displacement along the slope at `time`/2 and at `time`.
+// `wall_mu` >= 0 gives the incline a friction of its own (Wall::friction).
 std::pair<double, double> slide(double theta, double mu, double gamma, double time,
-                                std::pair<double, double>* creep = nullptr) {
+                                std::pair<double, double>* creep = nullptr, double wall_mu = -1) {
   dem::System sys;
   const Eigen::Vector3d he(0.5e-3, 0.4e-3, 0.3e-3);
   sys.shapes.push_back(test::box(he, 0.1e-3, 0.05e-3));
@@ -169,6 +170,7 @@ std::pair<double, double> slide(double theta, double mu, double gamma, double ti
   sys.material.global_damping = gamma;
   const Eigen::Vector3d n(std::sin(theta), 0, std::cos(theta)), t(std::cos(theta), 0, -std::sin(theta));
   sys.walls.push_back(dem::Wall{"incline", Eigen::Vector3d::Zero(), n});
+  sys.walls.back().friction = wall_mu;
   dem::Grain g;
   g.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()));
   sys.grains = {g};
@@ -204,6 +206,14 @@ TEST(Dynamics, BoxOnAnInclineSlidesAtGTimesSinMinusMuCos) {
   const auto [v1, v2] = slide(theta, mu, 0.0, T);
   const double a = (v2 - v1) / (0.5 * T);
   EXPECT_NEAR(a / (9.81 * (std::sin(theta) - mu * std::cos(theta))), 1.0, 0.02);
+}
+
+TEST(Dynamics, AWallsOwnFrictionReplacesTheMaterialsOnIt) {
+  // The grains' μ = 0.8 would hold the box (tan 30° = 0.577); the incline's own μ_w = 0.3 lets
+  // it slide at g (sin θ − μ_w cos θ), within the 2 % of the test above.
+  const double theta = M_PI / 6, T = 0.02;
+  const auto [v1, v2] = slide(theta, 0.8, 0.0, T, nullptr, 0.3);
+  EXPECT_NEAR((v2 - v1) / (0.5 * T) / (9.81 * (std::sin(theta) - 0.3 * std::cos(theta))), 1.0, 0.02);
 }
 
 TEST(Dynamics, BoxOnAnInclineStaysWhenTanThetaIsBelowMu) {

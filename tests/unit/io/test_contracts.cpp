@@ -167,6 +167,17 @@ TEST(Contracts, FilesAsIdemWritesThemPass) {
   EXPECT_EQ(io::check_file(g.run.string()).schema_version, "1.0");
 }
 
+// An assembly's walls come back with their names (scene.wall_friction and wall_release_time
+// address them by name), and the run file lists the names and the friction that acted.
+TEST(Contracts, WallNamesSurviveTheAssemblyAndReachTheRun) {
+  const io::Assembly a = io::read_assembly(good().assembly.string());
+  ASSERT_EQ(a.walls.size(), 1u);
+  EXPECT_EQ(a.walls[0].name, "floor");
+  const h5::File run = h5::File::open(good().run.string());
+  EXPECT_EQ(run.root().group("parameters").read_strings("wall_name"), std::vector<std::string>{"floor"});
+  EXPECT_EQ(run.root().group("parameters").read<double>("wall_friction"), std::vector<double>{0.5});
+}
+
 TEST(Contracts, ALabelsFileWithoutUnitOrWithWrongCountsIsNamed) {
   const auto r1 = io::check_file(broken("labels_unit", good().labels, [](h5::Group& root) { remove_attr(root, "labels", "unit"); }).string());
   EXPECT_TRUE(names(r1, "/labels", "has no 'unit' attribute (expected '1')")) << problems_of(r1);

@@ -128,6 +128,50 @@ TEST(Simulate, ASettingTheRunWouldIgnoreIsRefusedWithTheReason) {
   EXPECT_DOUBLE_EQ(read_options(kWetScene, {"coupling.threshold=0.3"}).coupling.threshold, 0.3);
 }
 
+// scene.wall_friction and scene.wall_release_time set walls by name or prefix, on a scene and
+// on an assembly's walls; a key that matches no wall names the walls there are, and a fluid
+// alone, which has no walls, refuses them.
+TEST(Simulate, WallSettingsActOnTheWallsTheyNameAndOnNoOther) {
+  const SimulateOptions o = read_options("scene: {}\n",
+                                         {"scene.wall_friction.side_*=0.1", "scene.wall_friction.floor=0.3",
+                                          "scene.wall_release_time.gate=0.2"},
+                                         {"M01.h5"});
+  dem::System sys;
+  sys.material.friction = 0.5;
+  for (const char* name : {"floor", "back", "side_y0", "side_y1", "gate"}) {
+    dem::Wall w;
+    w.name = name;
+    sys.walls.push_back(w);
+  }
+  sys.walls[4].release_time = 0;
+  const std::vector<std::string> lines = o.scene.apply_wall_settings(sys);
+  const std::vector<double> mu{0.3, 0.5, 0.1, 0.1, 0.5}, release{-1, -1, -1, -1, 0.2};
+  for (std::size_t i = 0; i < sys.walls.size(); ++i) {
+    EXPECT_DOUBLE_EQ(sys.walls[i].coulomb(sys.material), mu[i]) << sys.walls[i].name;
+    EXPECT_DOUBLE_EQ(sys.walls[i].release_time, release[i]) << sys.walls[i].name;
+  }
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_TRUE(contains(lines[0], "scene.wall_friction.side_*: 0.1 on side_y0, side_y1 (was 0.5, 0.5)")) << lines[0];
+  EXPECT_TRUE(contains(lines[2], "scene.wall_release_time.gate: 0.2 on gate (was 0)")) << lines[2];
+  // A name that matches no wall.
+  const SimulateOptions bad = read_options("scene: {}\n", {"scene.wall_friction.sides=0.1"}, {"M01.h5"});
+  try {
+    bad.scene.apply_wall_settings(sys);
+    ADD_FAILURE() << "an unmatched wall name was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(contains(e.what(), "scene.wall_friction.sides: matches no wall (walls: floor, back, side_y0")) << e.what();
+  }
+  // Out of range, not a map, a '*' inside the name, and a fluid alone.
+  EXPECT_TRUE(contains(config_error("scene: {}\n", {"scene.wall_friction.floor=-1"}, {"M01.h5"}), "out of range"));
+  EXPECT_TRUE(contains(config_error("scene: {}\n", {"scene.wall_friction=0.1"}, {"M01.h5"}), "a map of wall names"));
+  EXPECT_TRUE(contains(config_error("scene: {}\n", {"scene.wall_friction.s*de=0.1"}, {"M01.h5"}), "prefix ending"));
+  EXPECT_TRUE(contains(config_error(kFluidScene, {"scene.wall_friction.floor=0.1"}), "scene.wall_friction"));
+  // A scene's walls take them when the scene is built.
+  const SimulateOptions scene = read_options(kDryScene, {"scene.wall_friction.floor=0.2"});
+  const dem::System built = scene.scene.build();
+  EXPECT_DOUBLE_EQ(built.walls.at(0).coulomb(built.material), 0.2);
+}
+
 TEST(Simulate, WetOutputSizeCountsBothSeriesOfFrames) {
   // 100 grains over 11 frames at 13 doubles, 1000 cells over 3 frames at 5 doubles; an end time
   // off the frame grid adds the final frame.

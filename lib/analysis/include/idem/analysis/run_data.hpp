@@ -8,6 +8,12 @@
 //                friction, density, gravity [3], mean_diameter; datasets grain_mass (kg),
 //                grain_diameter (m), wall_point, wall_normal [w][3], wall_release_time [w] (s)
 //
+// The collapse starts when the last released wall goes (the gate: at t = 0 for an assembly as
+// made; later for a column first settled behind its gate, scene.wall_release_time.gate). The
+// frames and energy samples before that are dropped and times count from it (collapse_start),
+// so that frame 0 is the column at the gate's opening and t* = 0 its release, whatever came
+// before.
+//
 // Everything is SI. A file that is not a run, or a run without grains or frames, is a
 // SchemaError (exit 2) naming the file and what is missing.
 #pragma once
@@ -43,6 +49,7 @@ struct RunData {
   Vec3 gravity{0, 0, -9.81};      // m/s²
   double mean_diameter = kNaN;    // m, d of the paper (mean equivalent diameter)
   double time_step = kNaN;        // s
+  double collapse_start = 0;      // s of simulated time: the last wall release (frames count from it)
   std::string config;             // the configuration the run was made with (root attribute `config`)
   std::vector<std::string> overrides;  // "scene.material.KEY: VALUE (assembly: …)" (/parameters/overrides)
 

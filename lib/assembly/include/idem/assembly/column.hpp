@@ -38,7 +38,9 @@
 //   (c) along y, across the side walls, turned by a seeded 180° flip about x, y or z (which keeps
 //   its box) so that the column is not made of copies of one pose; the same pose in every member.
 //   Cells: `columns` along x, `layers` along z, one along y. The gap between the side walls g (y)
-//   is (1 + clearance) × the largest extent along y of any grain in any member. Row by row from
+//   is (1 + clearance) × the largest extent along y of any grain in any member, or `channel_gap`
+//   mean diameters when given (a ConfigError when that is narrower than the widest grain across:
+//   it would not fit), the grains centred between the walls. Row by row from
 //   the floor, each row is as tall as (1 + clearance) × its tallest grain, and within a row the
 //   grains follow one another from the back wall, each cell (1 + clearance) × the grain's width
 //   (extents over every member of the series), so the column is packed as tightly as the grains
@@ -74,6 +76,7 @@ struct AssembleOptions {
   int layers = 48;                 // grains along z
   double mean_diameter = 0.85e-3;  // m, mean equivalent diameter after scaling
   double clearance = 0.05;         // fraction of the largest bounding diameter added to the cell
+  double channel_gap = 0;          // d, the side walls' gap; 0: (1 + clearance) x the widest grain across
   int members = 20;                // M01 … Mxx
   std::vector<int> morphologies;   // members to write (default: all)
   double blend_exponent = 1.0;     // t_k = ((k−1)/(members−1))^p

@@ -15,7 +15,15 @@
 //     grains:
 //       - {shape: ball, position: [0, 0, 1.0e-3]}
 //     walls:
-//       - {point: [0, 0, 0], normal: [0, 0, 1]}
+//       - {point: [0, 0, 0], normal: [0, 0, 1], name: floor}
+//     wall_friction: {floor: 0.3}        # μ of grain-wall contacts by wall name; default: material
+//     wall_release_time: {gate: 0.2}     # s; the wall stops acting then (a gate)
+//
+// wall_friction and wall_release_time act on the walls of a scene or of an assembly (floor, back,
+// side_y0, side_y1, gate): each key is a wall's name, or a prefix ending in '*' that takes every
+// wall whose name starts with it (side_*: both side walls); a key that matches no wall is an
+// error listing the walls. Physically the side walls of a channel experiment are glass or
+// perspex, smoother than the grains: their friction is the one a user wants to vary apart.
 //
 // Orientation of a grain: body -> lab. For a primitive the reference frame is the primitive's
 // own (semi-axes / half-extents along x, y, z as written); for a grain from grains.h5 it is the
@@ -83,6 +91,12 @@ std::vector<Wall> box_walls(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi
 // scenes and assemblies make theirs.
 Shape to_dem_shape(const std::string& name, const levelset::GrainShape& shape);
 
+// A value for the walls whose name matches `pattern` (a name, or a prefix ending in '*').
+struct WallSetting {
+  std::string pattern;
+  double value = 0;
+};
+
 struct DemScene {
   std::array<double, 3> gravity{0, 0, -9.81};  // m/s²
   Material material;
@@ -95,6 +109,8 @@ struct DemScene {
   std::vector<ShapeSpec> shapes;
   std::vector<GrainSpec> grains;
   std::vector<WallSpec> walls;
+  std::vector<WallSetting> wall_friction;      // scene.wall_friction, in the order given
+  std::vector<WallSetting> wall_release_time;  // scene.wall_release_time (s)
 
   // The DEM keys of `scene` and the rules between them (options.hpp).
   static const config::OptionTable<DemScene>& options();
@@ -106,9 +122,17 @@ struct DemScene {
   void check() const;
   bool has_grains() const { return !grains.empty(); }
 
-  // Makes the level sets and nodes and places the grains (after check()). IoError / SchemaError
-  // (exit 2) when a grains.h5 is missing or wrong.
+  // Makes the level sets and nodes and places the grains (after check()), then applies
+  // wall_friction and wall_release_time. IoError / SchemaError (exit 2) when a grains.h5 is
+  // missing or wrong.
   System build() const;
+
+  // Sets the friction and release time of the walls of `system` that wall_friction and
+  // wall_release_time name (a later key over an earlier one for a wall both match). Returns one
+  // line per key, "scene.wall_friction.side_*: 0.1 on side_y0, side_y1 (was 0.5, 0.5)", for the
+  // log and the run file's /parameters/overrides. ConfigError naming the key when it matches no
+  // wall of the system.
+  std::vector<std::string> apply_wall_settings(System& system) const;
 };
 
 }  // namespace idem::dem

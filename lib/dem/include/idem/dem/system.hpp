@@ -50,6 +50,8 @@ struct Wall {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s (a moving wall)
   bool active = true;                                  // false: not a contact partner
   double release_time = -1;                            // s; from then on inactive (a gate); < 0: never
+  double friction = -1;  // μ between the grains and this wall; < 0: the material's (grain on grain)
+  double coulomb(const Material& m) const { return friction >= 0 ? friction : m.friction; }
 };
 
 struct Grain {

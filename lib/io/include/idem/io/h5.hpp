@@ -168,6 +168,8 @@ class Group {
   void set_attr(const std::string& name, const std::vector<std::string>& value, const std::string& object = "") const;
   bool has_attr(const std::string& name, const std::string& object = "") const;
   std::string attr_string(const std::string& name, const std::string& object = "") const;
+  // A list of variable-length strings (as set_attr writes one); SchemaError if it is not one.
+  std::vector<std::string> attr_strings(const std::string& name, const std::string& object = "") const;
   double attr_double(const std::string& name, const std::string& object = "") const;
   std::vector<double> attr_doubles(const std::string& name, const std::string& object = "") const;
 

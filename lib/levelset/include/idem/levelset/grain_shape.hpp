@@ -98,6 +98,12 @@ struct GrainShape {
 // inertia × f⁵, curvatures ÷ f; dimensionless measures unchanged.
 GrainShape scale_shape(const GrainShape& shape, double factor);
 
+// The shape's surface nodes placed again as step 8 places them, for a spacing of `spacing` (m),
+// seeded with `seed`; the level set, mass properties and morphology are kept. For a shape whose
+// level set came from another stage (grains.h5, made at edt_build.node_spacing) that is wanted
+// at another spacing (assemble.node_spacing). NumericalError if the level set has no surface.
+void replace_nodes(GrainShape& shape, double spacing, std::uint64_t seed, const NodeOptions& options = {});
+
 // Equivalent diameter of `voxels` mask voxels of edges s (z, y, x), in units of the smallest edge.
 double mask_voxels_per_diameter(std::uint64_t voxels, const std::array<double, 3>& spacing_zyx);
 

@@ -22,8 +22,11 @@
 // each is logged and written to /parameters/overrides as "key: value (assembly: value)", and
 // /parameters holds the material that acted. density, friction, normal_stiffness,
 // shear_stiffness (or poisson_ratio, from which k_s = k_n / (2(1 + ν)) follows, as for a scene)
-// and global_damping can be overridden; the traction contact law needs a scene's shapes and is
-// refused.
+// global_damping and rotational_damping can be overridden; the traction contact law needs a
+// scene's shapes and is refused. scene.wall_friction and scene.wall_release_time (dem/scene.hpp)
+// set the assembly's walls by name (floor, back, side_y0, side_y1, gate), logged and listed the
+// same way: a column can settle behind its gate before it opens (wall_release_time.gate), and
+// its side walls can be smoother than the grains (wall_friction.side_*).
 //
 // Output. Every run writes one H5MD run file (schema idem/run, docs/file-formats.md). Before the
 // loop starts the run's output size is estimated and logged; beyond simulate.max_output_size
