@@ -22,9 +22,11 @@
 #   channel_gap          side walls CHANNEL_GAPS d apart (assemble.channel_gap; default: 1.05 x the
 #                        widest grain across, about 1.5 d for the sample)
 #   node_spacing         surface nodes NODE_SPACINGS x d apart (assemble.node_spacing; default 0.1)
+#   contact_law          the traction law (node stiffness = k_n per area x the node's area, k_n per
+#                        area from k_n at d/10) at the default spacing and at NODE_SPACINGS: the
+#                        per-node law's contact stiffness grows with the node count, the
+#                        traction law's does not
 #   analytic             the last member (spheres) with analytic sphere contacts, damping 20 and 0
-# The contact law (traction) is not a family: an assembly run refuses it (simulate's refusal says
-# why), so it cannot be swept on the column.
 #
 # Environment: BIN (built tools), CONFIG, MORPHS ("1 10 20"), NP (ranks, 2), THREADS (per run,
 # 1), END_TIME (0.45 s of collapse), SETTLE (0.2 s), CHANNEL_GAPS ("1.75 2"), NODE_SPACINGS
@@ -44,7 +46,7 @@ CHANNEL_GAPS="${CHANNEL_GAPS:-1.75 2}"
 NODE_SPACINGS="${NODE_SPACINGS:-0.05 0.2}"
 MPIRUN="${MPIRUN:-mpirun}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-ALL="base damping damping_translation friction safety side_walls settled channel_gap node_spacing analytic"
+ALL="base damping damping_translation friction safety side_walls settled channel_gap node_spacing contact_law analytic"
 FAMILIES="${*:-$ALL}"
 
 [ -f "$OUT/grains.h5" ] || { echo "dry_law_study: no $OUT/grains.h5 (make -C pipelines OUT=$OUT assemblies)" >&2; exit 1; }
@@ -91,6 +93,13 @@ for f in $FAMILIES; do
       for v in $values; do
         assemble "$STUDY/$f/$f=$v/assemblies" "assemble.$key=$v"
         sweep "$STUDY/$f/$f=$v" "$STUDY/$f/$f=$v/assemblies" "$MORPHS"
+      done ;;
+    contact_law)
+      traction='scene.material.contact_law=[traction]'
+      sweep "$STUDY/contact_law/node_spacing=0.1" "$OUT/assemblies" "$MORPHS" --grid "$traction"
+      for v in $NODE_SPACINGS; do
+        assemble "$STUDY/node_spacing/node_spacing=$v/assemblies" "assemble.node_spacing=$v"
+        sweep "$STUDY/contact_law/node_spacing=$v" "$STUDY/node_spacing/node_spacing=$v/assemblies" "$MORPHS" --grid "$traction"
       done ;;
     analytic)
       sweep "$STUDY/analytic" "$OUT/assemblies" "$LAST" --grid 'simulate.analytic_spheres=[true]' \

@@ -72,6 +72,13 @@ expect_err "scene.wall_friction.sides: matches no wall (walls: floor, back, side
 run "$BIN/simulate" asm/M20.h5 "${short[@]}" --set 'scene.grains=[]' -o bad.h5
 expect_rc 1 "scene.grains on an assembly run"
 expect_err "brings its own grains" "an assembly's own grains are the reason"
-run "$BIN/simulate" asm/M20.h5 "${short[@]}" --set scene.material.contact_law=traction -o bad.h5
-expect_rc 1 "the traction law on an assembly run"
+# The traction law on an assembly: its node areas, the stiffness per area from its k_n at d/10.
+run "$BIN/simulate" asm/M20.h5 "${short[@]}" --set scene.material.contact_law=traction -o traction.h5
+expect_rc 0 "the traction law on an assembly run"
+expect_err "override: scene.material.contact_law: traction (assembly: per_node)" "the law's override is logged"
+expect_err "per unit node area (from k_n at the default node spacing)" "the automatic stiffness per area is logged"
+if h5dump -a /parameters/contact_law traction.h5 | grep -q '"traction"'; then pass "/parameters/contact_law is traction"
+else fail "/parameters/contact_law: $(h5dump -a /parameters/contact_law traction.h5 | grep '(0)')"; fi
+run "$BIN/simulate" asm/M20.h5 "${short[@]}" --set scene.material.normal_stiffness_per_area=1e9 -o bad.h5
+expect_rc 1 "a stiffness per area without the traction law"
 finish

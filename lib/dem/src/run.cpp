@@ -405,6 +405,11 @@ void Runner::write_into(io::H5mdWriter& w, const RunMetadata& meta) const {
   p.set_attr("shear_stiffness", sys_.material.shear_stiffness);
   p.set_attr("global_damping", sys_.material.global_damping);
   p.set_attr("rotational_damping", sys_.material.rotation_damping());
+  p.set_attr("contact_law", contact_laws().name(sys_.material.law));
+  if (sys_.material.law == ContactLaw::kTraction) {
+    p.set_attr("normal_stiffness_per_area", sys_.material.normal_stiffness_per_area);
+    p.set_attr("shear_stiffness_per_area", sys_.material.shear_stiffness_per_area);
+  }
   p.set_attr("gravity", std::vector<double>{sys_.gravity.x(), sys_.gravity.y(), sys_.gravity.z()});
   std::vector<long> shapes;
   std::vector<double> mass, diameter;

@@ -267,6 +267,16 @@ namespace {
 Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 }  // namespace
 
+void complete_traction(Material& m, const std::vector<Shape>& shapes, double spacing_fraction, double poisson_ratio) {
+  double dmean = 0;
+  for (const auto& s : shapes) dmean += s.equivalent_diameter;
+  dmean /= std::max<size_t>(shapes.size(), 1);
+  const double s = spacing_fraction * dmean;
+  const double area = std::sqrt(3.0) / 2.0 * s * s;
+  if (m.normal_stiffness_per_area == 0) m.normal_stiffness_per_area = m.normal_stiffness / area;
+  if (m.shear_stiffness_per_area == 0) m.shear_stiffness_per_area = m.normal_stiffness_per_area / (2 * (1 + poisson_ratio));
+}
+
 std::vector<Wall> box_walls(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   std::vector<Wall> out;
   for (int a = 0; a < 3; ++a)
@@ -352,16 +362,8 @@ System DemScene::build() const {
                sys.shapes.back().equivalent_diameter, " m");
   }
   if (material.law == ContactLaw::kTraction) {
-    // auto: the per-node stiffness spread over the area of one node at the default spacing
-    // (a hexagonal cell of side s = fraction·d), so both laws agree at the default spacing.
-    double dmean = 0;
-    for (const auto& s : sys.shapes) dmean += s.equivalent_diameter;
-    dmean /= std::max<size_t>(sys.shapes.size(), 1);
-    const double s = default_node_spacing * dmean;
-    const double area = std::sqrt(3.0) / 2.0 * s * s;
-    if (!traction_given) sys.material.normal_stiffness_per_area = material.normal_stiffness / area;
-    if (sys.material.shear_stiffness_per_area == 0)
-      sys.material.shear_stiffness_per_area = sys.material.normal_stiffness_per_area / (2 * (1 + poisson_ratio));
+    if (!traction_given) sys.material.normal_stiffness_per_area = 0;
+    complete_traction(sys.material, sys.shapes, default_node_spacing, poisson_ratio);
   }
   for (const auto& spec : grains) {
     Grain g;

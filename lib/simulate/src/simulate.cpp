@@ -65,8 +65,10 @@ void refuse_section(Section& parent, const std::string& name, const std::string&
 }
 
 // The scene.material keys an assembly run can override (the assembly's material has these).
-const std::vector<std::string> kOverridable = {"density",       "friction",       "normal_stiffness", "shear_stiffness",
-                                               "poisson_ratio", "global_damping", "rotational_damping"};
+const std::vector<std::string> kOverridable = {"density",         "friction",           "normal_stiffness",
+                                               "shear_stiffness", "poisson_ratio",      "global_damping",
+                                               "rotational_damping", "contact_law",     "normal_stiffness_per_area",
+                                               "shear_stiffness_per_area"};
 
 }  // namespace
 
@@ -107,17 +109,18 @@ void SimulateOptions::read(Section& root, const std::vector<std::string>& inputs
       if (sc.has("material") && sc.is_map("material")) {
         Section m = sc.section("material");
         for (const std::string& k : m.user_keys()) {
-          if (std::find(kOverridable.begin(), kOverridable.end(), k) != kOverridable.end()) {
-            material_overrides.push_back(k);
-          } else if (k == "contact_law" || k == "normal_stiffness_per_area" || k == "shear_stiffness_per_area") {
-            m.fail(k, "the traction contact law needs the node areas of a scene's shapes; an assembly run uses the "
-                      "per-node law of its material (override density, friction, normal_stiffness, shear_stiffness, "
-                      "poisson_ratio, global_damping, rotational_damping)");
-          }
+          if (std::find(kOverridable.begin(), kOverridable.end(), k) != kOverridable.end()) material_overrides.push_back(k);
         }
       }
     }
     scene.read(root);
+    if (assembly && scene.material.law != dem::ContactLaw::kTraction && sc.has("material") && sc.is_map("material")) {
+      Section m = sc.section("material");
+      for (const char* k : {"normal_stiffness_per_area", "shear_stiffness_per_area"})
+        if (m.has(k))
+          m.fail(k, "a stiffness of the traction law, and this run uses the per-node law (give "
+                    "scene.material.contact_law: traction with it)");
+    }
   }
   if (kind == RunKind::kDry) refuse_section(root, "coupling", cat("the coupling of grains to a fluid: ", what,
                                                                   " has no fluid, so it would not act (give scene.fluid, "
@@ -264,11 +267,26 @@ void apply_material_overrides(dem::System& system, const SimulateOptions& o, dem
     set("rotational_damping", effective, given.rotational_damping, "");
     m.rotational_damping = effective;
   }
+  if (has("contact_law")) {
+    meta.overrides.push_back(cat("scene.material.contact_law: ", dem::contact_laws().name(given.law), " (assembly: ",
+                                 dem::contact_laws().name(m.law), ")"));
+    log::info("override: ", meta.overrides.back());
+    m.law = given.law;
+  }
   if (has("shear_stiffness")) {
     set("shear_stiffness", m.shear_stiffness, given.shear_stiffness, "");
   } else if (has("normal_stiffness") || has("poisson_ratio")) {
     set("shear_stiffness", m.shear_stiffness, m.normal_stiffness / (2 * (1 + o.scene.poisson_ratio)),
         cat(" from k_n / (2(1 + ", o.scene.poisson_ratio, "))"));
+  }
+  if (m.law == dem::ContactLaw::kTraction) {
+    // The node areas are the assembly's (its /shapes/nodes/area); the stiffnesses per area not
+    // given follow from its k_n at the default node spacing, as for a scene.
+    m.normal_stiffness_per_area = given.normal_stiffness_per_area;
+    m.shear_stiffness_per_area = given.shear_stiffness_per_area;
+    dem::complete_traction(m, system.shapes, o.scene.default_node_spacing, o.scene.poisson_ratio);
+    log::info("traction law: ", m.normal_stiffness_per_area, " N/m^3 normal, ", m.shear_stiffness_per_area,
+              " N/m^3 shear, per unit node area", o.scene.traction_given ? "" : " (from k_n at the default node spacing)");
   }
   if (has("density")) {
     std::vector<Eigen::Vector3d> omega;

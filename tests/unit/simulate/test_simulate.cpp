@@ -114,12 +114,15 @@ TEST(Simulate, ASettingTheRunWouldIgnoreIsRefusedWithTheReason) {
   EXPECT_TRUE(contains(config_error(kFluidScene, {"scene.material.friction=0.3"}), "scene.material.friction"));
   EXPECT_TRUE(contains(config_error(kFluidScene, {"coupling.cells_per_diameter=8"}), "coupling.cells_per_diameter"));
   EXPECT_EQ(config_error(kFluidScene, {"simulate.end_time=0.1", "simulate.max_output_size=1"}), "");
-  // An assembly brings its grains, shapes and walls; its material may be overridden, except for
-  // the traction law, which needs a scene's shapes.
+  // An assembly brings its grains, shapes and walls; its material may be overridden, the contact
+  // law included; a traction stiffness without the traction law would not act.
   m = config_error(kDryScene, {}, {"M01.h5"});
   EXPECT_TRUE(contains(m, "brings its own grains")) << m;
-  m = config_error("scene: {}\n", {"scene.material.contact_law=traction"}, {"M01.h5"});
-  EXPECT_TRUE(contains(m, "scene.material.contact_law")) << m;
+  EXPECT_EQ(read_options("scene: {}\n", {"scene.material.contact_law=traction"}, {"M01.h5"}).material_overrides,
+            std::vector<std::string>{"contact_law"});
+  m = config_error("scene: {}\n", {"scene.material.normal_stiffness_per_area=1e9"}, {"M01.h5"});
+  EXPECT_TRUE(contains(m, "scene.material.normal_stiffness_per_area")) << m;
+  EXPECT_TRUE(contains(m, "uses the per-node law")) << m;
   const SimulateOptions o =
       read_options("scene: {}\n", {"scene.material.global_damping=0", "scene.material.friction=0.3"}, {"M01.h5"});
   EXPECT_EQ(o.material_overrides, (std::vector<std::string>{"global_damping", "friction"}));

@@ -87,6 +87,13 @@ System system_from_assembly(const io::Assembly& assembly, const Eigen::Vector3d&
 // (a closed tank whose fluid box is the same: the fluid's no-slip does not stop a grain).
 std::vector<Wall> box_walls(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 
+// The traction law's stiffnesses per area left at 0 (auto): k_n spread over the area of one node
+// (a hexagonal cell, √3/2 s²) at s = spacing_fraction × the shapes' mean equivalent diameter, so
+// that both laws give a node the same stiffness at that spacing; k_s per area = k_n per area /
+// (2(1 + ν)). A scene takes scene.level_sets.node_spacing, an assembly run the same default (0.1).
+void complete_traction(Material& material, const std::vector<Shape>& shapes, double spacing_fraction,
+                       double poisson_ratio);
+
 // The DEM shape of a level-set shape (its level set, nodes, node areas, volume, inertia), as
 // scenes and assemblies make theirs.
 Shape to_dem_shape(const std::string& name, const levelset::GrainShape& shape);

@@ -22,8 +22,9 @@
 // each is logged and written to /parameters/overrides as "key: value (assembly: value)", and
 // /parameters holds the material that acted. density, friction, normal_stiffness,
 // shear_stiffness (or poisson_ratio, from which k_s = k_n / (2(1 + ν)) follows, as for a scene)
-// global_damping and rotational_damping can be overridden; the traction contact law needs a
-// scene's shapes and is refused. scene.wall_friction and scene.wall_release_time (dem/scene.hpp)
+// global_damping, rotational_damping and the contact law (traction, with its stiffnesses per
+// area: by default the assembly's k_n over the area of a node at d/10, dem/scene.hpp
+// complete_traction, on the assembly's own node areas) can be overridden. scene.wall_friction and scene.wall_release_time (dem/scene.hpp)
 // set the assembly's walls by name (floor, back, side_y0, side_y1, gate), logged and listed the
 // same way: a column can settle behind its gate before it opens (wall_release_time.gate), and
 // its side walls can be smoother than the grains (wall_friction.side_*).
