@@ -92,6 +92,13 @@ def num(text):
         return math.nan
 
 
+def natural(text):
+    """Sort key that orders the numbers in a setting by value (damping 5 before 10)."""
+    import re
+    return [(0, float(p), "") if re.fullmatch(r"[-+]?\d+(\.\d*)?([eE][-+]?\d+)?", p) else (1, 0.0, p)
+            for p in re.split(r"([-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?)", text) if p]
+
+
 def figure(path, runs, fits):
     import matplotlib
     matplotlib.use("Agg")
@@ -110,7 +117,7 @@ def figure(path, runs, fits):
     for ax, family in zip(axes.flat, families):
         ax.plot(grid, [PAPER_BETA * math.exp(PAPER_ALPHA * s) for s in grid], "k--", lw=1, label="paper (dry)")
         groups = [("default", base, "0.6")] if family != "base" else []
-        settings = sorted({r["setting"] for r in runs if r["family"] == family})
+        settings = sorted({r["setting"] for r in runs if r["family"] == family}, key=natural)
         colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
         for i, s in enumerate(settings):
             groups.append((s, [r for r in runs if r["family"] == family and r["setting"] == s], colours[i % len(colours)]))

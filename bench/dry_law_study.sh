@@ -27,10 +27,12 @@
 #                        per-node law's contact stiffness grows with the node count, the
 #                        traction law's does not
 #   analytic             the last member (spheres) with analytic sphere contacts, damping 20 and 0
+#   seed                 the defaults on columns of other grain draws and poses (assemble.seed
+#                        SEEDS): the run-to-run noise every other family is read against
 #
 # Environment: BIN (built tools), CONFIG, MORPHS ("1 10 20"), NP (ranks, 2), THREADS (per run,
 # 1), END_TIME (0.45 s of collapse), SETTLE (0.2 s), CHANNEL_GAPS ("1.75 2"), NODE_SPACINGS
-# ("0.05 0.2"), MPIRUN (mpirun), MPIRUN_FLAGS. Python (/usr/bin/python3 with matplotlib) only for the summary.
+# ("0.05 0.2"), SEEDS ("2 3"), MPIRUN (mpirun), MPIRUN_FLAGS. Python (/usr/bin/python3 with matplotlib) only for the summary.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 OUT="${1:?usage: dry_law_study.sh OUT [FAMILY ...]}"
@@ -44,9 +46,10 @@ END_TIME="${END_TIME:-0.45}"
 SETTLE="${SETTLE:-0.2}"
 CHANNEL_GAPS="${CHANNEL_GAPS:-1.75 2}"
 NODE_SPACINGS="${NODE_SPACINGS:-0.05 0.2}"
+SEEDS="${SEEDS:-2 3}"
 MPIRUN="${MPIRUN:-mpirun}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-ALL="base damping damping_translation friction safety side_walls settled channel_gap node_spacing contact_law analytic"
+ALL="base damping damping_translation friction safety side_walls settled channel_gap node_spacing contact_law analytic seed"
 FAMILIES="${*:-$ALL}"
 
 [ -f "$OUT/grains.h5" ] || { echo "dry_law_study: no $OUT/grains.h5 (make -C pipelines OUT=$OUT assemblies)" >&2; exit 1; }
@@ -87,9 +90,10 @@ for f in $FAMILIES; do
       # The collapse itself lasts END_TIME after the gate opens (analyze measures from the opening).
       END_TIME=$(awk -v a="$END_TIME" -v b="$SETTLE" 'BEGIN { print a + b }') \
         sweep "$STUDY/settled" "$OUT/assemblies" "$MORPHS" --grid "scene.wall_release_time.gate=[$SETTLE]" ;;
-    channel_gap | node_spacing)
+    channel_gap | node_spacing | seed)
       key=$f values=$CHANNEL_GAPS
       [ "$f" = node_spacing ] && values=$NODE_SPACINGS
+      [ "$f" = seed ] && values=$SEEDS
       for v in $values; do
         assemble "$STUDY/$f/$f=$v/assemblies" "assemble.$key=$v"
         sweep "$STUDY/$f/$f=$v" "$STUDY/$f/$f=$v/assemblies" "$MORPHS"

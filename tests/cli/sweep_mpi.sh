@@ -57,6 +57,19 @@ run mpirun -n 2 "$BIN/sweep" --threads 1 --assemblies assemblies --morphologies 
   --wet-config "$WET" --set analyze.paraview=false -o mpi
 expect_rc 0 "a second sweep"
 [ "$(grep -c 'exists, kept' err.txt)" -eq 4 ] && pass "every finished run kept" || fail "kept: $(grep -c 'exists, kept' err.txt)"
+# Resuming with M01's two runs missing: the plan of a whole sweep gives both to rank 0 (the longest
+# first, to the least loaded rank); the runs left are assigned anew, one to each rank.
+rm mpi/runs/M01_dry.h5 mpi/runs/M01_wet.h5
+run mpirun -n 2 "$BIN/sweep" --threads 1 --assemblies assemblies --morphologies '[1,20]' --end-time $END \
+  --wet-config "$WET" --set analyze.paraview=false -o mpi
+expect_rc 0 "a sweep with two runs left"
+[ "$(grep -c 'exists, kept' err.txt)" -eq 2 ] && pass "the two finished runs kept" || fail "kept: $(grep -c 'exists, kept' err.txt)"
+grep -q 'sweep\[0\]: .*done in' err.txt && grep -q 'sweep\[1\]: .*done in' err.txt \
+  && pass "the runs left went to both ranks" || fail "one rank took both runs left"
+for r in M01_dry M01_wet; do
+  h5diff -q "serial/runs/$r.h5" "mpi/runs/$r.h5" /particles >/dev/null 2>&1 \
+    && pass "$r rerun identical to serial" || fail "$r rerun differs from serial"
+done
 
 # Hosts from a hostfile (here this machine, two slots): the same command a cluster takes.
 echo "localhost slots=2" > hosts

@@ -337,7 +337,24 @@ void run_sweep(const SweepOptions& options, io::Context& ctx) {
     throw ConfigError("sweep: no assemblies folder: give --assemblies DIR (sweep.assemblies)");
   const std::vector<Task> tasks = plan(options, out_dir);
   const std::vector<Combination> combos = combinations(options.grid);
-  const std::vector<std::vector<std::size_t>> mine = assign(tasks, ranks);
+  // The runs already done are kept (unless --force) and left out of the assignment, so that a
+  // resumed sweep spreads what is left over every rank. Rank 0 looks and tells the others: a run
+  // finishing while a slower rank looked would otherwise give the ranks different plans.
+  std::vector<char> kept(tasks.size(), 0);
+  if (rank == 0 && !options.force)
+    for (std::size_t i = 0; i < tasks.size(); ++i) kept[i] = fs::exists(tasks[i].output) ? 1 : 0;
+  if (ctx.mpi().active() && !kept.empty())
+    MPI_Bcast(kept.data(), static_cast<int>(kept.size()), MPI_CHAR, 0, MPI_COMM_WORLD);
+  std::vector<Task> pending;
+  std::vector<std::size_t> pending_index;
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    if (!kept[i]) {
+      pending.push_back(tasks[i]);
+      pending_index.push_back(i);
+    }
+  std::vector<std::vector<std::size_t>> mine = assign(pending, ranks);
+  for (auto& list : mine)
+    for (std::size_t& t : list) t = pending_index[t];
   const std::vector<std::string> files = ctx.args().all("config");
   // --set assignments of the sweep itself stay with it; analyze's go to analyze, the others to
   // every run (as the pipeline passes them to simulate).
@@ -372,14 +389,15 @@ void run_sweep(const SweepOptions& options, io::Context& ctx) {
   const log::Level level = log::level();
   if (ranks > 1 && level == log::Level::kNormal) log::set_level(log::Level::kQuiet);
   int worst = 0, skipped = 0, done = 0;
+  if (rank == 0)
+    for (std::size_t t = 0; t < tasks.size(); ++t)
+      if (kept[t]) {
+        std::fprintf(stderr, "sweep[%d]: %s: %s exists, kept (--force reruns it)\n", rank,
+                     task_label(tasks[t], combos).c_str(), tasks[t].output.c_str());
+        ++skipped;
+      }
   for (std::size_t t : mine[rank]) {
     const Task& task = tasks[t];
-    if (!options.force && fs::exists(task.output)) {
-      std::fprintf(stderr, "sweep[%d]: %s: %s exists, kept (--force reruns it)\n", rank,
-                   task_label(task, combos).c_str(), task.output.c_str());
-      ++skipped;
-      continue;
-    }
     std::fprintf(stderr, "sweep[%d]: %s: started\n", rank, task_label(task, combos).c_str());
     const int code = run_task(task, options, combos, files, sets, rank);
     worst = std::max(worst, code);

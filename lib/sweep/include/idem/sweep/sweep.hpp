@@ -16,7 +16,8 @@
 // messages: longest processing time first (Graham 1969) on a cost estimate per run (a wet run
 // costs `wet_cost` dry ones; within a condition the members are taken alike), so that a rank
 // that drew a wet run is not also given most of the dry ones. A run whose output already exists
-// is skipped (a sweep stopped midway resumes where it stopped; --force reruns them), and a run
+// is kept and left out of the assignment (rank 0 looks and tells the others), so a sweep stopped
+// midway resumes where it stopped over every rank (--force reruns them), and a run
 // that fails does not stop the others: the sweep reports every failure and exits with the worst
 // code. analyze runs only when every run is there.
 //
