@@ -178,17 +178,20 @@ const config::OptionTable<DemScene>& DemScene::options() {
         for (size_t i = 0; i < d.walls.size(); ++i) WallSpec::options().check(d.walls[i], cat(path, "[", i, "]"));
       });
   // Maps of wall name (or prefix*) to a value; which walls they match is known only with the
-  // system (apply_wall_settings).
+  // system (apply_wall_settings). A pattern is a name, or a non-empty prefix ending in '*'.
+  static const auto is_pattern = [](const std::string& p) {
+    return !p.empty() && p != "*" && p.find('*') >= p.size() - 1;
+  };
+  static const char* const kPatternRule = "a wall's name, or a prefix ending in '*' (side_*)";
   auto wall_map = [](const char* key, std::vector<WallSetting> D::*member, config::Spec spec) {
     return config::Option<D>(
         key, spec,
         [member, spec](Section& scene, const std::string& k, D& d) {
           if (!scene.has(k)) return;
-          if (!scene.is_map(k)) scene.fail(k, cat("expected a map of wall names to values, e.g. {side_*: 0.1}"));
+          if (!scene.is_map(k)) scene.fail(k, "expected a map of wall names to values, e.g. {side_*: 0.1}");
           Section m = scene.section(k, spec.doc);
           for (const std::string& name : m.user_keys()) {
-            if (name == "*" || name.find('*') < name.size() - 1)
-              m.fail(name, "a wall's name, or a prefix ending in '*' (side_*)");
+            if (!is_pattern(name)) m.fail(name, kPatternRule);
             WallSetting w;
             w.pattern = name;
             m.read(name, w.value, spec);
@@ -197,8 +200,7 @@ const config::OptionTable<DemScene>& DemScene::options() {
         },
         [member, spec](const D& d, const std::string& path) {
           for (const WallSetting& w : d.*member) {
-            if (w.pattern.empty() || w.pattern == "*" || w.pattern.find('*') < w.pattern.size() - 1)
-              throw ConfigError(cat(path, ".", w.pattern, ": a wall's name, or a prefix ending in '*' (side_*)"));
+            if (!is_pattern(w.pattern)) throw ConfigError(cat(path, ".", w.pattern, ": ", kPatternRule));
             if (!spec.range.contains(w.value)) throw ConfigError(cat(path, ".", w.pattern, ": ", config::out_of_range(w.value, spec)));
           }
         });
