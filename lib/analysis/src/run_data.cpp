@@ -135,37 +135,25 @@ size_t first_at(const std::vector<double>& time, double t0, double time_step) {
   return k;
 }
 
-// The collapse start (the header's rule): the last release time of a released wall, or 0.
-double release_of(const RunData& r) {
-  double t0 = 0;
+// The header's rule: the collapse starts at the last release of a released wall (0 without one).
+// Drops the frames (frame_time and the per-frame series, n values each, when read) and the
+// energy samples before it and counts times from it; SchemaError when the run ends before it.
+void start_at_collapse(RunData& r) {
   for (const Wall& w : r.walls)
-    if (w.release_time > 0) t0 = std::max(t0, w.release_time);
-  return t0;
-}
-
-// Drops the frames (the first `drop` of frame_time and of the per-frame series, n values each)
-// and energy samples before the collapse start and counts times from it.
-void start_at_collapse(RunData& r, size_t drop, size_t drop_energy) {
-  const size_t n = r.grains();
-  r.frame_time.erase(r.frame_time.begin(), r.frame_time.begin() + drop);
-  for (std::vector<Vec3>* v : {&r.position, &r.velocity, &r.angular_velocity})
-    if (!v->empty()) v->erase(v->begin(), v->begin() + drop * n);
-  r.energy_time.erase(r.energy_time.begin(), r.energy_time.begin() + drop_energy);
-  r.kinetic_energy_x.erase(r.kinetic_energy_x.begin(), r.kinetic_energy_x.begin() + drop_energy);
-  r.kinetic_energy_z.erase(r.kinetic_energy_z.begin(), r.kinetic_energy_z.begin() + drop_energy);
-  for (double& t : r.frame_time) t -= r.collapse_start;
-  for (double& t : r.energy_time) t -= r.collapse_start;
-}
-
-// The header's frames from the collapse start; SchemaError when the run ends before it.
-size_t frames_before_collapse(RunData& r) {
-  r.collapse_start = release_of(r);
-  if (r.collapse_start <= 0) return 0;
+    if (w.release_time > 0) r.collapse_start = std::max(r.collapse_start, w.release_time);
+  if (r.collapse_start <= 0) return;
   const size_t drop = first_at(r.frame_time, r.collapse_start, r.time_step);
   if (drop >= r.frame_time.size())
     throw SchemaError(cat(r.path, ": the run ends (t = ", r.frame_time.back(), " s) before its gate opens (t = ",
                           r.collapse_start, " s): there is no collapse to analyse; run it past the release"));
-  return drop;
+  const size_t n = r.grains(), drop_energy = first_at(r.energy_time, r.collapse_start, r.time_step);
+  r.frame_time.erase(r.frame_time.begin(), r.frame_time.begin() + drop);
+  for (std::vector<Vec3>* v : {&r.position, &r.velocity, &r.angular_velocity})
+    if (!v->empty()) v->erase(v->begin(), v->begin() + drop * n);
+  for (std::vector<double>* v : {&r.energy_time, &r.kinetic_energy_x, &r.kinetic_energy_z})
+    v->erase(v->begin(), v->begin() + drop_energy);
+  for (double& t : r.frame_time) t -= r.collapse_start;
+  for (double& t : r.energy_time) t -= r.collapse_start;
 }
 
 }  // namespace
@@ -173,8 +161,7 @@ size_t frames_before_collapse(RunData& r) {
 RunData read_run_header(const std::string& path) {
   h5::File file = h5::File::open(path, schema::kRun.name, schema::kRun.major);
   RunData r = read_header(file, path);
-  const size_t drop = frames_before_collapse(r);
-  start_at_collapse(r, drop, 0);
+  start_at_collapse(r);
   return r;
 }
 
@@ -216,8 +203,7 @@ RunData read_run(const std::string& path) {
       r.kinetic_energy_z.push_back(ez / n);
     }
   }
-  const size_t drop = frames_before_collapse(r);
-  start_at_collapse(r, drop, drop > 0 ? first_at(r.energy_time, r.collapse_start, r.time_step) : 0);
+  start_at_collapse(r);
   return r;
 }
 

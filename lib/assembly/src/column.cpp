@@ -256,7 +256,8 @@ std::vector<io::Assembly> build_series(const std::string& grains_h5, const Assem
           levelset::GrainShape& g = member[j];
           const double spacing = o.node_spacing * g.equivalent_diameter;
           if (levelset::node_count_for_spacing(g.morphology.surface_area, spacing) == g.nodes.position.size()) return;
-          guarded(j, 1, [&] { levelset::replace_nodes(g, spacing, shape_options(j).seed, shape_options(j).nodes); });
+          const levelset::ShapeOptions so = shape_options(j);
+          guarded(j, 1, [&] { levelset::replace_nodes(g, spacing, so.seed, so.nodes); });
           ++replaced;
         });
         if (replaced > 0)

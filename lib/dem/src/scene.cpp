@@ -363,10 +363,7 @@ System DemScene::build() const {
     log::debug("shape '", spec.name, "': ", sys.shapes.back().nodes.size(), " nodes, d = ",
                sys.shapes.back().equivalent_diameter, " m");
   }
-  if (material.law == ContactLaw::kTraction) {
-    if (!traction_given) sys.material.normal_stiffness_per_area = 0;
-    complete_traction(sys.material, sys.shapes, default_node_spacing, poisson_ratio);
-  }
+  if (material.law == ContactLaw::kTraction) complete_traction(sys.material, sys.shapes, default_node_spacing, poisson_ratio);
   for (const auto& spec : grains) {
     Grain g;
     g.shape = index.at(spec.shape);

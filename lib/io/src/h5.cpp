@@ -31,6 +31,16 @@ Id vlen_string_type() {
   return Id(t, H5Tclose);
 }
 
+// The strings of `p` as HDF5 read them (variable-length, `type` over `space`), copied out, and
+// HDF5's buffers freed.
+std::vector<std::string> take_strings(std::vector<char*>& p, hid_t type, hid_t space) {
+  std::vector<std::string> out;
+  out.reserve(p.size());
+  for (char* c : p) out.emplace_back(c ? c : "");
+  if (!p.empty()) H5Dvlen_reclaim(type, space, H5P_DEFAULT, p.data());
+  return out;
+}
+
 // Chunk shape of about 256 KiB for a dataset of `shape` with elements of `bytes` bytes.
 std::vector<hsize_t> auto_chunk(const std::vector<hsize_t>& shape, size_t bytes) {
   std::vector<hsize_t> c = shape;
@@ -217,14 +227,8 @@ std::vector<std::string> Group::read_strings(const std::string& name) const {
   Id type = vlen_string_type();
   if (!p.empty() && H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
     throw IoError(cat("cannot read dataset ", where(name)));
-  std::vector<std::string> out;
-  out.reserve(p.size());
-  for (char* c : p) out.emplace_back(c ? c : "");
-  if (!p.empty()) {
-    Id space(H5Dget_space(ds.get()), H5Sclose);
-    H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, p.data());
-  }
-  return out;
+  Id space(H5Dget_space(ds.get()), H5Sclose);
+  return take_strings(p, type.get(), space.get());
 }
 
 void Group::read_raw(const std::string& name, hid_t type, void* data) const {
@@ -370,10 +374,7 @@ std::vector<std::string> Group::attr_strings(const std::string& name, const std:
   Id type = vlen_string_type();
   if (!p.empty() && H5Aread(a.get(), type.get(), p.data()) < 0)
     throw IoError(cat("cannot read attribute '", name, "' on ", where(object)));
-  std::vector<std::string> out;
-  for (char* c : p) out.emplace_back(c ? c : "");
-  if (!p.empty()) H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, p.data());
-  return out;
+  return take_strings(p, type.get(), space.get());
 }
 
 std::vector<double> Group::attr_doubles(const std::string& name, const std::string& object) const {
